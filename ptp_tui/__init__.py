@@ -1,0 +1,29 @@
+"""ptp_tui: jerk-limited point-to-point trajectories for industrial robots, under joint limits.
+
+The names below load lazily, so that `ptp --help` and the CLI start fast.
+"""
+
+from importlib import import_module
+from typing import Any
+
+__version__ = "0.1.0"
+
+_EXPORTS = {
+    "load_robot": "ptp_tui.robot",
+    "read_waypoints": "ptp_tui.waypoints",
+    "segment_limits": "ptp_tui.limits",
+    "plan": "ptp_tui.planner",
+    "plan_robot": "ptp_tui.api",
+    "trajectory_summary": "ptp_tui.api",
+    "samples_frame": "ptp_tui.results",
+    "segments_frame": "ptp_tui.results",
+    "trajectory_from_segments": "ptp_tui.results",
+    "PtpError": "ptp_tui.errors",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'ptp_tui' has no attribute {name!r}")

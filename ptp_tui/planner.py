@@ -1,0 +1,183 @@
+"""The paper's point-to-point planner (Sections V-VII): scale factors and synchronised segments.
+
+For each pair of consecutive waypoints the joint with the largest displacement is
+planned as a double-S profile on its own limits, scaled down by the operational
+velocity, acceleration and jerk scale factors (eqs. 18-21) so no other joint exceeds
+its limits; every joint then moves proportionally to it, so all joints start and stop
+together on a straight line in joint space. The reference method (Section VII) plans
+every segment on the smallest limits of all joints.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ptp_tui.profile import Profiles, evaluate, plan_profiles
+
+METHODS = ("proposed", "reference")
+
+
+@dataclass(frozen=True)
+class SegmentLimits:
+    """Per-segment joint limits used for planning, each of shape (n_segments, n_joints)."""
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+
+    def smallest(self) -> SegmentLimits:
+        """Every joint given the smallest limit of all joints in its segment (the reference method)."""
+        return SegmentLimits(*(np.broadcast_to(x.min(axis=1, keepdims=True), x.shape).copy() for x in self.quantities()))
+
+    def quantities(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.velocity, self.acceleration, self.jerk
+
+
+@dataclass(frozen=True)
+class State:
+    """Joint positions and derivatives at sample times, each of shape (n_times, n_joints)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    qddd: np.ndarray
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A planned point-to-point trajectory: exact, evaluable at any time."""
+
+    joint_names: tuple[str, ...]
+    waypoints: np.ndarray  # (n_points, n_joints), rad
+    method: str
+    limits: SegmentLimits  # limits each segment was planned against
+    max_joint: np.ndarray  # (n_seg,) index of the max-displacement joint, -1 if nothing moves
+    dsf: np.ndarray  # (n_seg, n_joints) displacement scale factors, eq. 18 (signed)
+    vsf: np.ndarray  # (n_seg, n_joints) eq. 19
+    asf: np.ndarray  # (n_seg, n_joints) eq. 20
+    jsf: np.ndarray  # (n_seg, n_joints) eq. 21
+    planned: SegmentLimits  # (n_seg, 1): velocity, acceleration, jerk used for the max joint
+    profiles: Profiles  # one per segment, of the max-displacement joint
+    start_times: np.ndarray  # (n_seg,)
+
+    @property
+    def n_segments(self) -> int:
+        return int(self.max_joint.shape[0])
+
+    @property
+    def durations(self) -> np.ndarray:
+        return self.profiles.duration
+
+    @property
+    def total_time(self) -> float:
+        return float(self.durations.sum())
+
+    @property
+    def waypoint_times(self) -> np.ndarray:
+        """Time at which each waypoint is reached, shape (n_points,)."""
+        return np.concatenate([[0.0], np.cumsum(self.durations)])
+
+    @property
+    def displacement(self) -> np.ndarray:
+        return np.diff(self.waypoints, axis=0)
+
+    @property
+    def operational_factors(self) -> np.ndarray:
+        """VSF_o, ASF_o, JSF_o per segment, shape (n_seg, 3)."""
+        return np.stack([self.vsf.min(axis=1), self.asf.min(axis=1), self.jsf.min(axis=1)], axis=1)
+
+    @property
+    def limiting_joints(self) -> np.ndarray:
+        """Per segment, the joint whose velocity, acceleration and jerk limit bounds the plan, (n_seg, 3)."""
+        return np.stack([self.vsf.argmin(axis=1), self.asf.argmin(axis=1), self.jsf.argmin(axis=1)], axis=1)
+
+    def phase_times(self) -> np.ndarray:
+        """Absolute times of every phase boundary of every segment, sorted, unique."""
+        ends = self.start_times[:, None] + self.profiles.phase_ends
+        return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
+
+    def segment_at(self, t: np.ndarray) -> np.ndarray:
+        """Index of the segment that owns each time (a waypoint time belongs to the segment it ends)."""
+        if self.n_segments == 0:
+            return np.zeros(np.shape(t), int)
+        k = np.searchsorted(self.waypoint_times[1:], t, side="left")
+        return np.minimum(k, self.n_segments - 1)
+
+    def evaluate(self, t: np.ndarray) -> State:
+        """Exact joint state at the given absolute times."""
+        t = np.atleast_1d(np.asarray(t, float))
+        if self.n_segments == 0:
+            q = np.broadcast_to(self.waypoints[0], (t.size, self.waypoints.shape[1])).copy()
+            zero = np.zeros_like(q)
+            return State(q, zero, zero.copy(), zero.copy())
+        k = self.segment_at(t)
+        x, v, a, j = evaluate(self.profiles.take(k), t - self.start_times[k])
+        dist = self.profiles.distance[k]
+        moving = dist != 0.0
+        s = np.where(moving, x / np.where(moving, dist, 1.0), 0.0)[:, None]
+        q0, q1 = self.waypoints[k], self.waypoints[k + 1]
+        delta = q1 - q0
+        q = np.where(s >= 0.5, q1 - delta * (1.0 - s), q0 + delta * s)
+        dsf = self.dsf[k]
+        return State(q, dsf * v[:, None], dsf * a[:, None], dsf * j[:, None])
+
+    def sample_times(self, rate: float) -> np.ndarray:
+        """Times at `rate` Hz from 0 to the end, plus every phase boundary and waypoint time."""
+        total = self.total_time
+        grid = np.arange(int(np.floor(total * rate + 1e-9)) + 1) / rate if rate > 0 else np.empty(0)
+        return np.unique(np.concatenate([grid[grid <= total], self.phase_times()]))
+
+
+def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> np.ndarray:
+    """Per-joint scale factor of eqs. 19-21: limit_i / (limit_j * |DSF_i|) where that exceeds limit_i, else 1."""
+    rows = np.arange(limit.shape[0])
+    lim_j = limit[rows, np.maximum(max_joint, 0)][:, None]
+    demand = lim_j * np.abs(dsf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.where(demand > limit, limit / demand, 1.0)
+    return factor
+
+
+def plan(
+    waypoints: np.ndarray,
+    limits: SegmentLimits,
+    joint_names: tuple[str, ...],
+    method: str = "proposed",
+) -> Trajectory:
+    """Plan the point-to-point trajectory through `waypoints` (n_points, n_joints) under `limits`.
+
+    A segment where no joint moves gets duration zero and max_joint -1; a single
+    waypoint gives a trajectory with no segments.
+    """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
+    waypoints = np.asarray(waypoints, float)
+    planning = limits.smallest() if method == "reference" else limits
+    delta = np.diff(waypoints, axis=0)
+    size = np.abs(delta)
+    moving = size.max(axis=1, initial=0.0) > 0.0
+    max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
+    rows = np.arange(delta.shape[0])
+    d_max = delta[rows, np.maximum(max_joint, 0)] if delta.size else np.zeros(0)
+    dsf = np.where(moving[:, None], delta / np.where(moving, d_max, 1.0)[:, None], 0.0)
+
+    factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
+    used = [lim[rows, np.maximum(max_joint, 0)] * f.min(axis=1) for lim, f in zip(planning.quantities(), factors)]
+    profiles = plan_profiles(d_max, *used)
+    starts = np.concatenate([[0.0], np.cumsum(profiles.duration)[:-1]]) if len(profiles) else np.zeros(0)
+    return Trajectory(
+        joint_names=tuple(joint_names),
+        waypoints=waypoints,
+        method=method,
+        limits=planning,
+        max_joint=max_joint,
+        dsf=dsf,
+        vsf=factors[0],
+        asf=factors[1],
+        jsf=factors[2],
+        planned=SegmentLimits(*(u[:, None] for u in used)),
+        profiles=profiles,
+        start_times=starts,
+    )

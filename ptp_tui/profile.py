@@ -1,0 +1,138 @@
+"""Rest-to-rest jerk-limited (double-S, 7 phase) profiles, in closed form and vectorised.
+
+A profile moves a distance d from rest to rest under |v| <= v_max, |a| <= a_max,
+|j| <= j_max in minimum time. The acceleration half is jerk +j for Tj, constant
+acceleration for Ta - 2 Tj, jerk -j for Tj; then a cruise of Tv at the peak
+velocity; then the acceleration half mirrored in time. Every case (cruise reached
+or not, a_max reached or not) has a closed form, so no iteration is needed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+PHASES = 7
+
+
+@dataclass(frozen=True)
+class Profiles:
+    """Plain data for n double-S profiles: signed distance, jerk used and phase durations."""
+
+    distance: np.ndarray  # signed displacement d
+    jerk: np.ndarray  # jerk magnitude of the jerk phases
+    t_jerk: np.ndarray  # Tj, duration of each of the four jerk phases
+    t_acc: np.ndarray  # Ta, duration of the whole acceleration half (2 Tj + constant part)
+    t_cruise: np.ndarray  # Tv, duration at peak velocity
+    peak_acceleration: np.ndarray  # magnitude reached, <= a_max
+    peak_velocity: np.ndarray  # magnitude reached, <= v_max
+
+    def __len__(self) -> int:
+        return int(self.distance.shape[0])
+
+    @property
+    def duration(self) -> np.ndarray:
+        """Total time of each profile."""
+        return 2.0 * self.t_acc + self.t_cruise
+
+    @property
+    def phase_durations(self) -> np.ndarray:
+        """Durations of the 7 phases, shape (n, 7)."""
+        tj, const = self.t_jerk, self.t_acc - 2.0 * self.t_jerk
+        return np.stack([tj, const, tj, self.t_cruise, tj, const, tj], axis=1)
+
+    @property
+    def phase_ends(self) -> np.ndarray:
+        """Time at the end of each phase since the profile's start, shape (n, 7)."""
+        return np.cumsum(self.phase_durations, axis=1)
+
+    @property
+    def reaches_velocity(self) -> np.ndarray:
+        """True where the profile cruises at its velocity limit."""
+        return self.t_cruise > 0.0
+
+    @property
+    def reaches_acceleration(self) -> np.ndarray:
+        """True where the profile holds its acceleration limit for a while."""
+        return self.t_acc - 2.0 * self.t_jerk > 0.0
+
+    def take(self, index: np.ndarray) -> Profiles:
+        """The profiles at the given indices."""
+        return Profiles(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+
+
+def plan_profiles(
+    distance: np.ndarray, v_max: np.ndarray, a_max: np.ndarray, j_max: np.ndarray
+) -> Profiles:
+    """Minimum-time rest-to-rest profiles for each distance under its (v, a, j) limits.
+
+    All arguments broadcast to one shape (n,); limits must be positive and finite.
+    """
+    d, v, a, j = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, float)) for x in (distance, v_max, a_max, j_max)))
+    if not (np.all(v > 0) and np.all(a > 0) and np.all(j > 0)):
+        raise ValueError("profile limits must be positive")
+    dist = np.abs(d)
+
+    # If v_max is reached: does the acceleration reach a_max on the way?
+    full_acc = v * j >= a * a
+    tj_v = np.where(full_acc, a / j, np.sqrt(v / j))
+    ta_v = np.where(full_acc, tj_v + v / a, 2.0 * tj_v)
+    cruise = dist >= v * ta_v
+
+    # No cruise: a_max is reached iff it can be (full_acc) and d >= 2 a^3 / j^2.
+    reach_acc = full_acc & (dist >= 2.0 * a**3 / j**2)
+    tj_n = np.where(reach_acc, a / j, np.cbrt(dist / (2.0 * j)))
+    ta_n = np.where(reach_acc, 0.5 * (tj_n + np.sqrt(tj_n**2 + 4.0 * dist / a)), 2.0 * tj_n)
+
+    tj = np.where(cruise, tj_v, tj_n)
+    ta = np.where(cruise, ta_v, np.maximum(ta_n, 2.0 * tj_n))
+    tv = np.where(cruise, np.maximum(dist / v - ta_v, 0.0), 0.0)
+    acc_reached = np.where(cruise, full_acc, reach_acc)
+    peak_a = np.where(acc_reached, a, j * tj)
+    peak_v = np.where(cruise, v, np.where(reach_acc, a * (ta - tj), j * tj**2))
+    return Profiles(d.copy(), j.copy(), tj, ta, tv, peak_a, peak_v)
+
+
+def _rise(tau: np.ndarray, p: Profiles) -> tuple[np.ndarray, ...]:
+    """Distance, velocity, acceleration and jerk magnitudes in the acceleration half, tau in [0, Ta]."""
+    j, tj, ta, acc, vel = p.jerk, p.t_jerk, p.t_acc, p.peak_acceleration, p.peak_velocity
+    left = ta - tau  # time remaining until the end of the acceleration half
+    first = tau < tj
+    last = ~first & (left < tj)
+    tau2 = tau - tj
+    x1, v1 = j * tj**3 / 6.0, 0.5 * j * tj**2
+    x_end = 0.5 * vel * ta  # distance covered by the acceleration half (point symmetry)
+    x = np.select(
+        [first, last],
+        [j * tau**3 / 6.0, x_end - vel * left + j * left**3 / 6.0],
+        x1 + v1 * tau2 + 0.5 * acc * tau2**2,
+    )
+    v = np.select([first, last], [0.5 * j * tau**2, vel - 0.5 * j * left**2], v1 + acc * tau2)
+    a = np.select([first, last], [j * tau, j * left], acc)
+    jerk = np.select([first, last], [j, -j], 0.0)
+    return x, v, a, jerk
+
+
+def evaluate(p: Profiles, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Position, velocity, acceleration and jerk of profile k at time t[k] since its start.
+
+    `p` holds one profile per entry of t (use `Profiles.take` to repeat profiles);
+    times outside [0, duration] are clamped, so the motion rests at both ends.
+    The deceleration half is the acceleration half mirrored, which makes the end
+    position exactly d and the end velocity exactly zero.
+    """
+    total = p.duration
+    t = np.clip(np.asarray(t, float), 0.0, total)
+    ta = p.t_acc
+    decel = t > ta + p.t_cruise
+    tau = np.where(decel, total - t, np.minimum(t, ta))
+    x, v, a, jerk = _rise(tau, p)
+    cruising = ~decel & (t > ta)
+    x_cruise = 0.5 * p.peak_velocity * ta + p.peak_velocity * (t - ta)
+    x = np.where(decel, np.abs(p.distance) - x, np.where(cruising, x_cruise, x))
+    v = np.where(cruising, p.peak_velocity, v)
+    a = np.where(cruising, 0.0, np.where(decel, -a, a))
+    jerk = np.where(cruising, 0.0, jerk)
+    sign = np.sign(p.distance)
+    return sign * x, sign * v, sign * a, sign * jerk

@@ -1,0 +1,137 @@
+"""Parquet results: the samples and segments schemas, reading trajectories back, atomic writes.
+
+`segments` holds one row per segment and joint with the segment's exact profile
+(phase times, planned velocity, acceleration and jerk), so a trajectory read back
+from it evaluates exactly like the one that was planned, at any rate.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+
+from ptp_tui.planner import SegmentLimits, Trajectory
+from ptp_tui.profile import Profiles
+
+SAMPLE_SCHEMA = {
+    "source": pl.String, "method": pl.String, "segment": pl.Int32, "t": pl.Float64, "joint": pl.String,
+    "q": pl.Float64, "qd": pl.Float64, "qdd": pl.Float64, "qddd": pl.Float64,
+}
+SEGMENT_SCHEMA = {
+    "source": pl.String, "method": pl.String, "segment": pl.Int32, "joint": pl.String, "joint_index": pl.Int32,
+    "q_start": pl.Float64, "q_end": pl.Float64, "displacement": pl.Float64, "dsf": pl.Float64,
+    "v_limit": pl.Float64, "a_limit": pl.Float64, "j_limit": pl.Float64,
+    "vsf": pl.Float64, "asf": pl.Float64, "jsf": pl.Float64,
+    "vsf_o": pl.Float64, "asf_o": pl.Float64, "jsf_o": pl.Float64,
+    "max_joint": pl.String, "v_limited_by": pl.String, "a_limited_by": pl.String, "j_limited_by": pl.String,
+    "planned_velocity": pl.Float64, "planned_acceleration": pl.Float64, "planned_jerk": pl.Float64,
+    "start_time": pl.Float64, "duration": pl.Float64,
+    "t_jerk": pl.Float64, "t_acc": pl.Float64, "t_cruise": pl.Float64,
+    "profile_distance": pl.Float64, "peak_velocity": pl.Float64, "peak_acceleration": pl.Float64,
+}
+PROFILE_COLUMNS = {
+    "distance": "profile_distance", "jerk": "planned_jerk", "t_jerk": "t_jerk", "t_acc": "t_acc",
+    "t_cruise": "t_cruise", "peak_acceleration": "peak_acceleration", "peak_velocity": "peak_velocity",
+}
+
+
+def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
+    """Long-format samples at `rate` Hz plus every phase boundary and waypoint time."""
+    t = traj.sample_times(rate)
+    state = traj.evaluate(t)
+    n_t, n_j = state.q.shape
+    return pl.DataFrame(
+        {
+            "source": [source] * (n_t * n_j),
+            "method": [traj.method] * (n_t * n_j),
+            "segment": np.repeat(traj.segment_at(t), n_j).astype(np.int32),
+            "t": np.repeat(t, n_j),
+            "joint": np.tile(np.array(traj.joint_names, dtype=object), n_t),
+            "q": state.q.ravel(), "qd": state.qd.ravel(), "qdd": state.qdd.ravel(), "qddd": state.qddd.ravel(),
+        },
+        schema=SAMPLE_SCHEMA,
+    )
+
+
+def segments_frame(traj: Trajectory, source: str) -> pl.DataFrame:
+    """One row per segment and joint: displacements, limits, scale factors and the exact profile."""
+    n_s, n_j = traj.dsf.shape
+    names = np.array(traj.joint_names, dtype=object)
+
+    def per_segment(values: np.ndarray) -> np.ndarray:
+        return np.repeat(values, n_j)
+
+    def joint_name(index: np.ndarray) -> list[str | None]:
+        return [names[i] if i >= 0 else None for i in np.repeat(index, n_j)]
+
+    moving = traj.max_joint >= 0
+    limiting = np.where(moving[:, None], traj.limiting_joints, -1)
+    factors = traj.operational_factors
+    p = traj.profiles
+    data = {
+        "source": [source] * (n_s * n_j), "method": [traj.method] * (n_s * n_j),
+        "segment": per_segment(np.arange(n_s)).astype(np.int32),
+        "joint": np.tile(names, n_s), "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
+        "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
+        "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
+        "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
+        "j_limit": traj.limits.jerk.ravel(),
+        "vsf": traj.vsf.ravel(), "asf": traj.asf.ravel(), "jsf": traj.jsf.ravel(),
+        "vsf_o": per_segment(factors[:, 0]), "asf_o": per_segment(factors[:, 1]), "jsf_o": per_segment(factors[:, 2]),
+        "max_joint": joint_name(traj.max_joint),
+        "v_limited_by": joint_name(limiting[:, 0]), "a_limited_by": joint_name(limiting[:, 1]),
+        "j_limited_by": joint_name(limiting[:, 2]),
+        "planned_velocity": per_segment(traj.planned.velocity[:, 0]),
+        "planned_acceleration": per_segment(traj.planned.acceleration[:, 0]),
+        "start_time": per_segment(traj.start_times), "duration": per_segment(p.duration),
+    }
+    data.update({col: per_segment(getattr(p, field)) for field, col in PROFILE_COLUMNS.items()})
+    return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
+
+
+def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory:
+    """Rebuild the exact trajectory of one (source, method) from its segments rows."""
+    frame = frame.sort("segment", "joint_index")
+    n_j = int(frame["joint_index"].max()) + 1
+    n_s = frame.height // n_j
+    first = frame.filter(pl.col("joint_index") == 0)
+    names = tuple(frame["joint"][:n_j].to_list())
+
+    def grid(col: str) -> np.ndarray:
+        return frame[col].to_numpy().reshape(n_s, n_j)
+
+    def column(col: str) -> np.ndarray:
+        return first[col].to_numpy()
+
+    index = {name: i for i, name in enumerate(names)}
+    max_joint = np.array([index.get(m, -1) if m is not None else -1 for m in first["max_joint"].to_list()])
+    waypoints = np.vstack([grid("q_start"), grid("q_end")[-1:]])
+    profiles = Profiles(**{field: column(col) for field, col in PROFILE_COLUMNS.items()})
+    return Trajectory(
+        joint_names=names,
+        waypoints=waypoints,
+        method=str(first["method"][0]),
+        limits=SegmentLimits(grid("v_limit"), grid("a_limit"), grid("j_limit")),
+        max_joint=max_joint,
+        dsf=grid("dsf"), vsf=grid("vsf"), asf=grid("asf"), jsf=grid("jsf"),
+        planned=SegmentLimits(*(column(c)[:, None] for c in ("planned_velocity", "planned_acceleration", "planned_jerk"))),
+        profiles=profiles,
+        start_times=column("start_time"),
+    )
+
+
+def write_atomic(frame: pl.DataFrame, path: Path) -> None:
+    """Write parquet under a temporary name in the same folder, fsync, then rename into place."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        frame.write_parquet(tmp)
+        with open(tmp, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
