@@ -113,7 +113,9 @@ class Trajectory:
             zero = np.zeros_like(q)
             return State(q, zero, zero.copy(), zero.copy())
         k = self.segment_at(t)
-        x, v, a, j = evaluate(self.profiles.take(k), t - self.start_times[k])
+        ends = self.waypoint_times[1:][k]
+        local = np.where(t >= ends, self.durations[k], t - self.start_times[k])  # exact rest at waypoints
+        x, v, a, j = evaluate(self.profiles.take(k), local)
         dist = self.profiles.distance[k]
         moving = dist != 0.0
         s = np.where(moving, x / np.where(moving, dist, 1.0), 0.0)[:, None]
@@ -135,7 +137,7 @@ def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> 
     rows = np.arange(limit.shape[0])
     lim_j = limit[rows, np.maximum(max_joint, 0)][:, None]
     demand = lim_j * np.abs(dsf)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         factor = np.where(demand > limit, limit / demand, 1.0)
     return factor
 

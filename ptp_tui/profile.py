@@ -74,15 +74,17 @@ def plan_profiles(
         raise ValueError("profile limits must be positive")
     dist = np.abs(d)
 
-    # If v_max is reached: does the acceleration reach a_max on the way?
-    full_acc = v * j >= a * a
-    tj_v = np.where(full_acc, a / j, np.sqrt(v / j))
+    # If v_max is reached: does the acceleration reach a_max on the way (v j >= a^2)?
+    # Written with ratios so that limits far apart (1e-4 against 1e7) cannot overflow.
+    tj_a = a / j
+    full_acc = v / a >= tj_a
+    tj_v = np.where(full_acc, tj_a, np.sqrt(v / j))
     ta_v = np.where(full_acc, tj_v + v / a, 2.0 * tj_v)
     cruise = dist >= v * ta_v
 
     # No cruise: a_max is reached iff it can be (full_acc) and d >= 2 a^3 / j^2.
-    reach_acc = full_acc & (dist >= 2.0 * a**3 / j**2)
-    tj_n = np.where(reach_acc, a / j, np.cbrt(dist / (2.0 * j)))
+    reach_acc = full_acc & (dist >= 2.0 * a * tj_a**2)
+    tj_n = np.where(reach_acc, tj_a, np.cbrt(dist / (2.0 * j)))
     ta_n = np.where(reach_acc, 0.5 * (tj_n + np.sqrt(tj_n**2 + 4.0 * dist / a)), 2.0 * tj_n)
 
     tj = np.where(cruise, tj_v, tj_n)
