@@ -96,7 +96,9 @@ def plan(
     points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees))
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel) for m in methods])
     if out is not None:
-        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints)))
+        from ptp_tui.results import run_parameters  # polars loads only when writing
+
+        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel)))
     summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
@@ -112,14 +114,14 @@ def plan(
         typer.echo(f"wrote {out / 'segments.parquet'}" + ("" if rate == 0 else f" and {out / 'samples.parquet'}"))
 
 
-def write_plan(trajs: list, out: Path, rate: float, source: str) -> None:
-    """Write the segments (and, at a positive rate, samples) of every method's trajectory."""
+def write_plan(trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None) -> None:
+    """Write the segments (with the `run` parameters) and, at a positive rate, samples of every trajectory."""
     import polars as pl
 
     from ptp_tui.results import samples_frame, segments_frame, write_atomic
 
     try:
-        write_atomic(pl.concat([segments_frame(t, source) for t in trajs]), out / "segments.parquet")
+        write_atomic(pl.concat([segments_frame(t, source, run) for t in trajs]), out / "segments.parquet")
         if rate > 0:
             write_atomic(pl.concat([samples_frame(t, rate, source) for t in trajs]), out / "samples.parquet")
     except OSError as exc:

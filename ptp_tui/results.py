@@ -9,16 +9,23 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import polars as pl
 
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
+from ptp_tui.robot import Robot
 
 SAMPLE_SCHEMA = {
     "source": pl.String, "method": pl.String, "segment": pl.Int32, "t": pl.Float64, "joint": pl.String,
     "q": pl.Float64, "qd": pl.Float64, "qdd": pl.Float64, "qddd": pl.Float64,
+}
+# What a run was planned with (null where unknown), so written results can be re-planned.
+RUN_COLUMNS = {
+    "robot": pl.String, "robot_folder": pl.String, "config": pl.String, "accel": pl.String,
+    "torque_margin": pl.Float64, "accel_time": pl.Float64,
 }
 SEGMENT_SCHEMA = {
     "source": pl.String, "method": pl.String, "segment": pl.Int32, "joint": pl.String, "joint_index": pl.Int32,
@@ -31,6 +38,7 @@ SEGMENT_SCHEMA = {
     "start_time": pl.Float64, "duration": pl.Float64,
     "t_jerk": pl.Float64, "t_acc": pl.Float64, "t_cruise": pl.Float64,
     "profile_distance": pl.Float64, "peak_velocity": pl.Float64, "peak_acceleration": pl.Float64,
+    **RUN_COLUMNS,
 }
 PROFILE_COLUMNS = {
     "distance": "profile_distance", "jerk": "planned_jerk", "t_jerk": "t_jerk", "t_acc": "t_acc",
@@ -56,8 +64,18 @@ def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
     )
 
 
-def segments_frame(traj: Trajectory, source: str) -> pl.DataFrame:
-    """One row per segment and joint: displacements, limits, scale factors and the exact profile."""
+def run_parameters(robot: Robot, config: str | None, accel: str) -> dict[str, Any]:
+    """The RUN_COLUMNS values of a plan on `robot`: config for tabulated robots, accel for dynamic ones."""
+    return {
+        "robot": robot.name, "robot_folder": str(robot.folder.resolve()),
+        "config": None if robot.has_dynamics else (config or robot.default_config),
+        "accel": accel if robot.has_dynamics else None,
+        "torque_margin": robot.torque_margin, "accel_time": robot.accel_time,
+    }
+
+
+def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+    """One row per segment and joint: displacements, limits, scale factors, the exact profile and `run`'s parameters."""
     n_s, n_j = traj.dsf.shape
     names = np.array(traj.joint_names, dtype=object)
 
@@ -89,6 +107,7 @@ def segments_frame(traj: Trajectory, source: str) -> pl.DataFrame:
         "start_time": per_segment(traj.start_times), "duration": per_segment(p.duration),
     }
     data.update({col: per_segment(getattr(p, field)) for field, col in PROFILE_COLUMNS.items()})
+    data.update({col: [(run or {}).get(col)] * (n_s * n_j) for col in RUN_COLUMNS})
     return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
 
 
