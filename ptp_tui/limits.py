@@ -1,10 +1,34 @@
 """Per-joint limits for planning (paper Section IV): velocity, acceleration and jerk.
 
 Tabulated robots give their limits per named configuration; the same limits then
-apply to every segment.
+apply to every segment. Dynamic robots derive them from the drive sheet and the
+pinocchio model, per segment, at the segment's start and end configurations (at
+rest there, so the torque is B(q) q'' + g(q), eq. 16, with h the margin):
+
+- velocity (IV.A): min(motor rated speed / gear ratio, gearbox max output speed);
+- acceleration (IV.B, eq. 17), with T_i = rated_i (1 - margin) the usable torque:
+  * ``paper``: per joint, (T_i - |g_i(q)|) / B_ii(q), the reading the paper's Tables
+    2 and 4 follow; the smaller of the segment's two ends. It ignores the torque one
+    joint's acceleration demands of the others (the off-diagonal B_ij).
+  * ``coupled``: the whole torque vector. For the segment's direction
+    u = dq / |dq_m| (m the max-displacement joint), the largest path acceleration A
+    with |B(q0) u A + g(q0)| <= T accelerating at the start and
+    |-B(q1) u A + g(q1)| <= T decelerating at the end, on every joint. It is given
+    to the planner as the per-joint limit A |u_i| on moving joints, so every
+    acceleration scale factor is 1 and the max joint plans exactly A (any smaller
+    acceleration the profile uses stays inside the same torque bounds, since they
+    are linear in A and hold at A = 0). Joints that do not move keep their paper
+    limit, which their zero displacement never reaches.
+- jerk (IV.C): acceleration / the time to reach constant acceleration.
+
+B includes the reflected motor inertia (the model's armature). Coriolis, centrifugal
+and friction torques are left to the margin, as in the paper.
 """
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -13,6 +37,21 @@ from ptp_tui.planner import SegmentLimits
 from ptp_tui.robot import Robot
 
 ACCEL_MODES = ("paper", "coupled")
+
+
+@dataclass(frozen=True)
+class ConfigurationLimits:
+    """Every limit quantity of each joint at one configuration (the paper's Tables 2 to 5)."""
+
+    q: np.ndarray  # rad (m for prismatic joints)
+    inertia: np.ndarray  # B_ii(q), kg m^2 (kg), motor inertia included
+    gravity: np.ndarray  # g_i(q), N m (N)
+    rated: np.ndarray  # rated torque, N m (N)
+    margin: np.ndarray  # margin torque h = rated * torque_margin
+    velocity: np.ndarray  # IV.A
+    acceleration: np.ndarray  # eq. 17, paper mode
+    alone: np.ndarray  # coupled mode for this joint moving alone, either way: every joint's torque within T
+    jerk: np.ndarray  # acceleration / accel_time
 
 
 def tabulated_limits(robot: Robot, config: str | None, n_segments: int) -> SegmentLimits:
@@ -33,4 +72,130 @@ def segment_limits(
         return tabulated_limits(robot, config, n_segments)
     if config is not None:
         raise PtpError(f"robot {robot.name} derives its limits from its model; --config applies to tabulated robots")
-    raise PtpError(f"robot {robot.name}: limits from dynamics are not available in this version")
+    return dynamic_limits(robot, np.asarray(waypoints, float), accel)
+
+
+def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLimits:
+    """Per-segment limits from the model at every waypoint (one pinocchio call per waypoint)."""
+    gravity = gravity_torque(robot, waypoints)
+    inertia = inertia_matrix(robot, waypoints)
+    at_points = paper_acceleration(robot, waypoints, gravity, inertia)
+    paper = np.minimum(at_points[:-1], at_points[1:])
+    velocity = np.tile(velocity_limits(robot), (len(paper), 1))
+    if accel == "paper":
+        return SegmentLimits(velocity, paper, paper / robot.accel_time)
+    delta = np.diff(waypoints, axis=0)
+    size = np.abs(delta).max(axis=1, initial=0.0)[:, None]
+    u = np.divide(delta, size, out=np.zeros_like(delta), where=size > 0)
+    usable = usable_torque(robot)
+    start = coupled_acceleration(usable, gravity[:-1], np.einsum("kij,kj->ki", inertia[:-1], u))
+    end = coupled_acceleration(usable, gravity[1:], -np.einsum("kij,kj->ki", inertia[1:], u))
+    path = np.minimum(start, end)[:, None]
+    if not np.isfinite(path).all():
+        k = int(np.argmin(np.isfinite(path[:, 0])))
+        raise PtpError(f"robot {robot.name}: segment {k + 1} moves no inertia, so no acceleration limit follows from it")
+    moving = u != 0
+    acceleration = np.where(moving, path * np.abs(u), paper)
+    jerk = np.where(moving, (path / robot.accel_time) * np.abs(u), paper / robot.accel_time)
+    return SegmentLimits(velocity, acceleration, jerk)
+
+
+def velocity_limits(robot: Robot) -> np.ndarray:
+    """IV.A: min(motor rated speed / gear ratio, gearbox max output speed), in rad/s (m/s if prismatic)."""
+    out = []
+    for j in robot.joints:
+        per_minute = min(j.motor_rated_speed / j.gear_ratio, j.gearbox_max_output_speed)
+        out.append(per_minute / 60.0 * (1.0 if j.prismatic else 2.0 * math.pi))
+    return np.array(out)
+
+
+def usable_torque(robot: Robot) -> np.ndarray:
+    """Rated torque minus the margin torque h, per joint: T_i = rated_i (1 - margin)."""
+    return np.array([j.rated_torque for j in robot.joints]) * (1.0 - robot.torque_margin)
+
+
+def gravity_torque(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """g(q) of eqs. 10, 14, 15 (RNEA at rest), for q of shape (n,) or (k, n)."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    rows = np.atleast_2d(q)
+    out = np.array([pin.computeGeneralizedGravity(robot.model, data, x) for x in rows])
+    return out.reshape(np.shape(q))
+
+
+def inertia_matrix(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """Joint-space inertia B(q), motor inertia included (CRBA, symmetrised), (n, n) or (k, n, n)."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    rows = np.atleast_2d(q)
+    out = np.array([np.triu(pin.crba(robot.model, data, x)) for x in rows])
+    out = out + np.triu(out, 1).transpose(0, 2, 1)
+    return out.reshape(np.shape(q) + (robot.n_joints,))
+
+
+def paper_acceleration(robot: Robot, q: np.ndarray, gravity: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+    """Eq. 17 per joint, (T_i - |g_i(q)|) / B_ii(q), for rows q (k, n); a joint that cannot hold itself is an error."""
+    usable = usable_torque(robot)
+    short = np.abs(gravity) >= usable
+    if short.any():
+        k, i = np.argwhere(short)[0]
+        j = robot.joints[i]
+        raise PtpError(
+            f"robot {robot.name}: joint {j.name} cannot hold itself against gravity at {describe(robot, q[k])}: "
+            f"gravity needs {abs(gravity[k, i]):.4g} {torque_unit(j.prismatic)}, rated {j.rated_torque:.4g} minus "
+            f"the {robot.torque_margin:.0%} margin leaves {usable[i]:.4g}; move the waypoint, lower "
+            "torque_margin or fit a stronger drive"
+        )
+    diagonal = np.diagonal(inertia, axis1=1, axis2=2)
+    if (diagonal <= 0).any():
+        k, i = np.argwhere(diagonal <= 0)[0]
+        raise PtpError(
+            f"robot {robot.name}: joint {robot.joints[i].name} moves no inertia at {describe(robot, q[k])}, so no "
+            "acceleration limit follows; give the URDF links it moves their inertials, or the joint a motor_inertia"
+        )
+    return (usable - np.abs(gravity)) / diagonal
+
+
+def coupled_acceleration(usable: np.ndarray, gravity: np.ndarray, demand: np.ndarray) -> np.ndarray:
+    """Largest A >= 0 with |demand A + gravity| <= usable on every joint, per row (..., n) -> (...)."""
+    size = np.abs(demand)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = np.where(size > 0, (usable - np.sign(demand) * gravity) / size, np.inf)
+    return bound.min(axis=-1)
+
+
+def configuration_limits(robot: Robot, q: np.ndarray) -> ConfigurationLimits:
+    """The limits of every joint at configuration q (n,), as `ptp limits` shows them."""
+    q = np.asarray(q, float)
+    gravity = gravity_torque(robot, q)
+    inertia = inertia_matrix(robot, q)
+    acceleration = paper_acceleration(robot, q[None], gravity[None], inertia[None])[0]
+    usable = usable_torque(robot)
+    columns = inertia.T  # row i: the torques per unit acceleration of joint i alone
+    alone = np.minimum(coupled_acceleration(usable, gravity, columns), coupled_acceleration(usable, gravity, -columns))
+    rated = np.array([j.rated_torque for j in robot.joints])
+    return ConfigurationLimits(
+        q=q,
+        inertia=np.diagonal(inertia).copy(),
+        gravity=gravity,
+        rated=rated,
+        margin=rated * robot.torque_margin,
+        velocity=velocity_limits(robot),
+        acceleration=acceleration,
+        alone=alone,
+        jerk=acceleration / robot.accel_time,
+    )
+
+
+def describe(robot: Robot, q: np.ndarray) -> str:
+    """A configuration for messages: rad and deg for revolute joints, m for prismatic ones."""
+    parts = []
+    for j, x in zip(robot.joints, q):
+        parts.append(f"{j.name}={x:.6g} m" if j.prismatic else f"{j.name}={x:.6g} rad ({math.degrees(x):.2f} deg)")
+    return "q = (" + ", ".join(parts) + ")"
+
+
+def torque_unit(prismatic: bool) -> str:
+    return "N" if prismatic else "N m"

@@ -48,6 +48,7 @@ class Joint:
     coulomb_friction: float = 0.0  # N m at the joint
     position_min: float = -math.inf  # rad (or m for prismatic joints)
     position_max: float = math.inf
+    prismatic: bool = False  # set from the URDF; then gear_ratio is motor turns per m and gearbox speed m/min
 
 
 @dataclass(frozen=True)
