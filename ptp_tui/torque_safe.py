@@ -1,0 +1,148 @@
+"""Torque-safe planning: slow down exactly the segments whose verified torque exceeds rated torque.
+
+A failing segment is re-planned (through `planner.plan`) with its velocity,
+acceleration and jerk limits scaled by f, f^2 and f^3. That is a pure time scaling
+of the same motion: the path in joint space is unchanged and runs 1/f times slower,
+so inertial, Coriolis and centrifugal torques shrink by f^2, viscous friction by f,
+and gravity stays. Every segment starts and ends at rest, so segments are
+independent and each failing one gets its own f, found by bisection (all failing
+segments at once) to a relative `precision`, then confirmed by verifying the whole
+result. A segment that still fails as f approaches 0 needs more than rated torque
+to hold its path against gravity and friction, and is reported as an error.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ptp_tui.errors import PtpError
+from ptp_tui.planner import SegmentLimits, Trajectory, plan
+from ptp_tui.robot import Robot
+from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
+
+PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
+SMALLEST = 1e-3  # below this time scale (1000 times slower) a segment is declared impossible
+CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
+
+
+@dataclass(frozen=True)
+class TorqueSafePlan:
+    """A trajectory within rated torque and what it cost: per segment, the factors on its v, a and j limits."""
+
+    trajectory: Trajectory
+    factors: np.ndarray  # (n_segments, 3) multipliers on the velocity, acceleration and jerk limits; 1 = untouched
+    time_before: float  # s, total time of the plan before any segment was slowed
+
+    @property
+    def slowed(self) -> np.ndarray:
+        """Indices of the segments that were slowed down."""
+        return np.flatnonzero((self.factors < 1.0).any(axis=1))
+
+    @property
+    def time_cost(self) -> float:
+        """Seconds added to the total time."""
+        return self.trajectory.total_time - self.time_before
+
+
+def torque_safe(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, rate: float = RATE, precision: float = PRECISION
+) -> TorqueSafePlan:
+    """Re-plan `traj` (planned under `limits`) so that no joint exceeds its rated torque anywhere.
+
+    Two ways of slowing a segment are searched, and the faster that passes is kept:
+    a time scaling (v, a, j times f, f^2, f^3) and the same on acceleration and jerk
+    only (v kept), which is faster when the excess torque is in the acceleration
+    phases but cannot help when cruising alone exceeds rated torque.
+    """
+    if not robot.has_dynamics or any(j.rated_torque is None for j in robot.joints):
+        raise PtpError(f"robot {robot.name}: --torque-safe needs a dynamic model (a URDF) and rated torques")
+    rated = np.array([j.rated_torque for j in robot.joints])
+    failing = torque_use(robot, traj, rated, rate) > 1.0 + TOLERANCE
+    if not failing.any():
+        return TorqueSafePlan(traj, np.ones((traj.n_segments, 3)), traj.total_time)
+    options = [_search(robot, traj, limits, failing, keep, rated, rate, precision) for keep in (False, True)]
+    durations = np.stack([_durations(traj, limits, f) for f in options])
+    _check_possible(robot, traj, limits, failing & np.isinf(durations).all(axis=0), rated, rate)
+    factors = np.where(failing[:, None], np.where((durations[1] < durations[0])[:, None], options[1], options[0]), 1.0)
+    for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
+        result = _replan(traj, limits, factors)
+        still = torque_use(robot, result, rated, rate) > 1.0 + TOLERANCE
+        if not still.any():
+            return TorqueSafePlan(result, factors, traj.total_time)
+        factors = np.where(still[:, None], factors * (1.0 - precision) ** np.array([1.0, 2.0, 3.0]), factors)
+    raise PtpError(f"segments {', '.join(str(k + 1) for k in np.flatnonzero(still))}: could not be brought within rated torque")
+
+
+def _search(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, keep_velocity: bool,
+    rated: np.ndarray, rate: float, precision: float,
+) -> np.ndarray:
+    """Bisection on f for every failing segment at once; the (n_segments, 3) factors of the largest passing f.
+
+    A segment for which no f down to SMALLEST passes gets factors of zero.
+    """
+    low, high = np.zeros(traj.n_segments), np.ones(traj.n_segments)
+    while (active := failing & (high - low > precision * high) & (high > SMALLEST)).any():
+        middle = 0.5 * (low + high)
+        candidate = _replan(traj, limits, _factors(np.where(active, middle, 1.0), keep_velocity))
+        passes = torque_use(robot, candidate, rated, rate, np.flatnonzero(active)) <= 1.0 + TOLERANCE
+        low = np.where(active & passes, middle, low)
+        high = np.where(active & ~passes, middle, high)
+    return _factors(np.where(failing, low, 1.0), keep_velocity)
+
+
+def _factors(f: np.ndarray, keep_velocity: bool) -> np.ndarray:
+    """Multipliers on v, a, j for time scale f: (f, f^2, f^3), or (1, f^2, f^3) keeping the velocity limit."""
+    velocity = np.where(f > 0.0, 1.0, 0.0) if keep_velocity else f
+    return np.stack([velocity, f**2, f**3], axis=1)
+
+
+def torque_use(
+    robot: Robot, traj: Trajectory, rated: np.ndarray, rate: float = RATE, segments: np.ndarray | None = None
+) -> np.ndarray:
+    """Per segment, the largest |torque| / rated torque of any joint at any verification sample, (n_segments,).
+
+    With `segments`, only their samples are computed (the others report 0).
+    """
+    t = check_times(traj, rate)
+    seg = traj.segment_at(t)
+    if segments is not None:
+        keep = np.isin(seg, segments)
+        t, seg = t[keep], seg[keep]
+    use = np.zeros(traj.n_segments)
+    if t.size:
+        np.maximum.at(use, seg, (np.abs(joint_torques(robot, traj.evaluate(t))) / rated).max(axis=1))
+    return use
+
+
+def _durations(traj: Trajectory, limits: SegmentLimits, factors: np.ndarray) -> np.ndarray:
+    """Segment durations under `factors`; inf where a segment's factors are zero (no passing slow-down found)."""
+    found = factors[:, 1] > 0.0
+    return np.where(found, _replan(traj, limits, np.where(found[:, None], factors, 1.0)).durations, np.inf)
+
+
+def _replan(traj: Trajectory, limits: SegmentLimits, factors: np.ndarray) -> Trajectory:
+    """`traj` re-planned with segment k's v, a and j limits multiplied by factors[k] (n_segments, 3)."""
+    scaled = SegmentLimits(*(x * factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
+    return plan(traj.waypoints, scaled, traj.joint_names, traj.method)
+
+
+def _check_possible(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, hopeless: np.ndarray, rated: np.ndarray, rate: float
+) -> None:
+    """Raise for the first segment that exceeds rated torque even when slowed to a crawl."""
+    if not hopeless.any():
+        return
+    k = int(np.flatnonzero(hopeless)[0])
+    crawl = _replan(traj, limits, np.where(hopeless[:, None], _factors(np.full(traj.n_segments, SMALLEST), False), 1.0))
+    t = check_times(crawl, rate)
+    t = t[crawl.segment_at(t) == k]
+    use = np.abs(joint_torques(robot, crawl.evaluate(t))) / rated
+    i, j = np.unravel_index(np.argmax(use), use.shape)
+    raise PtpError(
+        f"segment {k + 1}: joint {robot.joint_names[j]} needs {use[i, j] * rated[j]:.4g} N m even "
+        f"{1 / SMALLEST:.0f} times slower, beyond its rated {rated[j]:.4g} N m (gravity and friction alone); "
+        "move the waypoints or check the drive sheet"
+    )

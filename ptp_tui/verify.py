@@ -1,0 +1,272 @@
+"""Verification: every limit and every joint torque checked along the whole motion.
+
+The paper checks its limits only at the start of each segment and leaves a fixed
+torque margin for the dynamics it does not compute. Here the motion is sampled
+densely (a fixed number of points inside every phase, a global rate, and both sides
+of every phase boundary) and checked against position, velocity, acceleration and
+jerk limits, continuity across phase boundaries and segment joins, waypoint reach,
+and, for robots with a dynamic model, the full inverse-dynamics torque (pinocchio
+RNEA with velocity and acceleration, plus the drive sheet's friction) against rated
+and peak torque. Only the common trajectory protocol is used (evaluate, phase_times,
+waypoint_times, segment_at, sample_times, waypoints, joint_names, method), so every
+kind of trajectory is verified by the same code.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ptp_tui.planner import SegmentLimits, State
+from ptp_tui.robot import Robot
+
+TOLERANCE = 1e-9  # relative slack on every limit
+WAYPOINT_TOLERANCE = 1e-9  # rad: how close the motion must come to each waypoint
+CONTINUITY_TOLERANCE = 1e-9  # largest jump of q, qd or qdd at a boundary, relative to 1 + |value|
+PER_PHASE = 32  # samples inside every phase, however short
+EDGE = 1e-9  # s: distance of the samples taken on both sides of a phase boundary
+RATE = 1000.0  # Hz: global sample grid, on top of the per-phase samples
+
+LIMITS = ("position", "velocity", "acceleration", "jerk")
+CONTINUITY = ("continuity_position", "continuity_velocity", "continuity_acceleration")
+TORQUES = ("torque", "peak_torque")
+QUANTITIES = (*LIMITS, *TORQUES, *CONTINUITY, "waypoint")
+UNITS = {
+    "position": "rad", "velocity": "rad/s", "acceleration": "rad/s^2", "jerk": "rad/s^3",
+    "torque": "N m", "peak_torque": "N m", "continuity_position": "rad",
+    "continuity_velocity": "rad/s", "continuity_acceleration": "rad/s^2", "waypoint": "rad",
+}
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One failed check: which joint and quantity, where, its value and the limit it broke."""
+
+    joint: str
+    quantity: str
+    segment: int
+    time: float
+    value: float
+    limit: float
+    utilisation: float
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    """Worst case per quantity, segment and joint; every array has shape (n_quantities, n_segments, n_joints).
+
+    `value` is the quantity at its worst sample (signed; for continuity the jump, for
+    waypoints the distance), `limit` what it is checked against there, `utilisation`
+    how much of the limit it uses (above 1 + tolerance fails), `time` where it is.
+    A trajectory with no segments is reported as one segment at rest.
+    """
+
+    joint_names: tuple[str, ...]
+    method: str
+    quantities: tuple[str, ...]
+    value: np.ndarray
+    limit: np.ndarray
+    utilisation: np.ndarray
+    time: np.ndarray
+    tolerance: float
+    n_samples: int
+
+    @property
+    def n_segments(self) -> int:
+        return int(self.value.shape[1])
+
+    @property
+    def passed(self) -> np.ndarray:
+        """Pass or fail per quantity, segment and joint."""
+        return self.utilisation <= 1.0 + self.tolerance
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.passed.all())
+
+    def row(self, quantity: str) -> int:
+        return self.quantities.index(quantity)
+
+    def violations(self) -> list[Violation]:
+        """Every failed (quantity, segment, joint), worst first."""
+        found = [self._violation(*index) for index in zip(*np.nonzero(~self.passed))]
+        return sorted(found, key=lambda v: -v.utilisation)
+
+    def worst_segment(self) -> np.ndarray:
+        """Per quantity and joint, the segment where utilisation peaks, shape (n_quantities, n_joints)."""
+        return np.nan_to_num(self.utilisation, nan=-1.0).argmax(axis=1)
+
+    def _violation(self, q: int, k: int, j: int) -> Violation:
+        return Violation(
+            joint=self.joint_names[j], quantity=self.quantities[q], segment=int(k), time=float(self.time[q, k, j]),
+            value=float(self.value[q, k, j]), limit=float(self.limit[q, k, j]),
+            utilisation=float(self.utilisation[q, k, j]),
+        )
+
+
+def verify(
+    traj: Any,
+    robot: Robot,
+    limits: SegmentLimits,
+    rate: float = RATE,
+    tolerance: float = TOLERANCE,
+    waypoint_tolerance: float = WAYPOINT_TOLERANCE,
+) -> VerifyReport:
+    """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones).
+
+    Torque is checked only where the robot has a dynamic model and rated torques.
+    """
+    n_seg = max(traj.n_segments, 1)
+    vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
+    t = check_times(traj, rate)
+    state = traj.evaluate(t)
+    seg = traj.segment_at(t)
+    checks: dict[str, tuple[np.ndarray, ...]] = {
+        "position": _position(state.q, *robot.position_limits),
+        "velocity": _ratio(state.qd, vel[seg]),
+        "acceleration": _ratio(state.qdd, acc[seg]),
+        "jerk": _ratio(state.qddd, jerk[seg]),
+    }
+    checked = list(LIMITS)
+    rated = _torque_limit(robot, "rated_torque")
+    if rated is not None:
+        tau = joint_torques(robot, state)
+        checks["torque"] = _ratio(tau, np.broadcast_to(rated, tau.shape))
+        checked.append("torque")
+        peak = _torque_limit(robot, "peak_torque")
+        if peak is not None:
+            checks["peak_torque"] = _ratio(tau, np.broadcast_to(peak, tau.shape))
+            checked.append("peak_torque")
+    worst = {name: _worst(*arrays, t, seg, n_seg) for name, arrays in checks.items()}
+    worst.update(_continuity(traj, CONTINUITY_TOLERANCE, n_seg))
+    checked += [*CONTINUITY, "waypoint"]
+    worst["waypoint"] = _waypoints(traj, waypoint_tolerance, n_seg)
+    stacked = [np.stack([worst[name][i] for name in checked]) for i in range(4)]
+    return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, int(t.size))
+
+
+def check_times(traj: Any, rate: float = RATE, per_phase: int = PER_PHASE) -> np.ndarray:
+    """Sample times: the grid at `rate`, `per_phase` points inside every phase, and both sides of each boundary."""
+    bounds = traj.phase_times()
+    fractions = np.arange(1, per_phase) / per_phase
+    inside = (bounds[:-1, None] + np.diff(bounds)[:, None] * fractions).ravel()
+    edges = np.concatenate([bounds - EDGE, bounds + EDGE])
+    edges = edges[(edges > 0.0) & (edges < traj.total_time)]
+    return np.unique(np.concatenate([traj.sample_times(rate), inside, edges]))
+
+
+def joint_torques(robot: Robot, state: State) -> np.ndarray:
+    """Joint torques the motion needs: RNEA(q, qd, qdd) plus viscous and Coulomb friction, (n_t, n_joints)."""
+    import pinocchio as pin
+
+    model = robot.model
+    pool = pin.ModelPool(model, 1)
+    tau = pin.rneaInParallel(1, pool, state.q.T.copy(), state.qd.T.copy(), state.qdd.T.copy()).T
+    viscous = np.array([j.viscous_friction for j in robot.joints])
+    coulomb = np.array([j.coulomb_friction for j in robot.joints])
+    return tau + viscous * state.qd + coulomb * np.sign(state.qd)
+
+
+def _torque_limit(robot: Robot, key: str) -> np.ndarray | None:
+    """Rated (or peak) torque per joint where the robot has a model; inf for joints without a peak."""
+    values = [getattr(j, key) for j in robot.joints]
+    if not robot.has_dynamics or all(v is None for v in values):
+        return None
+    return np.array([np.inf if v is None else v for v in values])
+
+
+def _padded(limit: np.ndarray, n_seg: int, n_j: int) -> np.ndarray:
+    """Per-segment limits; a trajectory without segments rests, so nothing binds it."""
+    return limit if limit.shape[0] == n_seg else np.full((n_seg, n_j), np.inf)
+
+
+def _ratio(x: np.ndarray, limit: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Value, limit and utilisation |x| / limit of a symmetric limit."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        use = np.where(x == 0.0, 0.0, np.abs(x) / limit)
+    return x, limit, use
+
+
+def _position(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Value, nearest bound and utilisation: 1 at a bound, above 1 beyond it (0 without bounds)."""
+    finite = np.isfinite(low) & np.isfinite(high)
+    with np.errstate(invalid="ignore"):
+        centre = np.where(finite, 0.5 * (low + high), 0.0)
+        half = np.where(finite, 0.5 * (high - low), 1.0)
+    upper = q >= centre
+    bound = np.where(upper, high, low)
+    outside = np.maximum(q - high, low - q)
+    use = np.where(finite, np.abs(q - centre) / half, np.where(outside > 0.0, 1.0 + outside, 0.0))
+    return q, np.broadcast_to(bound, q.shape), use
+
+
+def _worst(
+    value: np.ndarray, limit: np.ndarray, use: np.ndarray, t: np.ndarray, seg: np.ndarray, n_seg: int
+) -> tuple[np.ndarray, ...]:
+    """Per segment and joint: value, limit, utilisation and time at the sample of highest utilisation.
+
+    A segment without samples (nothing moves in it) reports zeros against an infinite limit.
+    """
+    best = _group_argmax(np.nan_to_num(use, nan=np.inf), seg, n_seg)
+    found = best >= 0
+    index, cols = np.maximum(best, 0), np.arange(value.shape[1])
+    return (
+        np.where(found, value[index, cols], 0.0),
+        np.where(found, np.broadcast_to(limit, value.shape)[index, cols], np.inf),
+        np.where(found, use[index, cols], 0.0),
+        np.where(found, t[index], 0.0),
+    )
+
+
+def _group_argmax(score: np.ndarray, seg: np.ndarray, n_seg: int) -> np.ndarray:
+    """Row of the highest score per segment and joint, the earliest on ties; -1 where a segment has no rows.
+
+    `seg` is non-decreasing (rows in time order), so each segment's rows are one block.
+    """
+    n_t, n_j = score.shape
+    starts = np.searchsorted(seg, np.arange(n_seg), side="left")
+    filled = starts < np.searchsorted(seg, np.arange(n_seg), side="right")
+    best = np.full((n_seg, n_j), -1)
+    if filled.any():
+        first = starts[filled]
+        peak = np.maximum.reduceat(score, first, axis=0)
+        block = np.repeat(np.arange(first.size), np.diff(np.append(first, n_t)))
+        rows = np.where(score == peak[block], np.arange(n_t)[:, None], n_t)
+        best[filled] = np.minimum.reduceat(rows, first, axis=0)
+    return best
+
+
+def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.ndarray, ...]]:
+    """Jumps of q, qd and qdd across every interior phase boundary.
+
+    Each side is extrapolated to the boundary from EDGE away with its own derivatives
+    (exact for the piecewise-cubic motion of a jerk-limited profile), so a continuous
+    motion shows only rounding; the jump is checked against `tolerance` * (1 + |x|).
+    """
+    bounds = traj.phase_times()
+    bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
+    left, right = traj.evaluate(bounds - EDGE), traj.evaluate(bounds + EDGE)
+    seg = traj.segment_at(bounds)
+    out = {}
+    for order, name in enumerate(CONTINUITY):
+        jump = _extrapolate(right, order, -EDGE) - _extrapolate(left, order, EDGE)
+        allowed = tolerance * (1.0 + np.abs(_extrapolate(left, order, EDGE)))
+        out[name] = _worst(jump, allowed, np.abs(jump) / allowed, bounds, seg, n_seg)
+    return out
+
+
+def _extrapolate(state: State, order: int, h: float) -> np.ndarray:
+    """The `order`-th derivative of q at time + h, by its Taylor series up to the jerk."""
+    terms = (state.q, state.qd, state.qdd, state.qddd)[order:]
+    return sum(x * (h**k / math.factorial(k)) for k, x in enumerate(terms))
+
+
+def _waypoints(traj: Any, tolerance: float, n_seg: int) -> tuple[np.ndarray, ...]:
+    """Distance from the motion to every waypoint at its time; waypoint i belongs to the segment it ends."""
+    times = traj.waypoint_times
+    miss = traj.evaluate(times).q - traj.waypoints
+    owner = np.maximum(np.arange(times.size) - 1, 0)
+    return _worst(miss, np.full_like(miss, tolerance), np.abs(miss) / tolerance, times, owner, n_seg)
