@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ptp_tui.errors import PtpError
 from ptp_tui.profile import Profiles, evaluate, plan_profiles
 
 METHODS = ("proposed", "reference")
@@ -142,6 +143,18 @@ def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> 
     return factor
 
 
+def check_finite(values: np.ndarray, what: str) -> None:
+    """Per-segment values too large for floating point (a unit mistake, absurd limits) are a user error, never NaN."""
+    finite = np.isfinite(values)
+    bad = ~(finite.all(axis=1) if finite.ndim > 1 else finite)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise PtpError(
+            f"segment {k + 1} (waypoint {k + 1} to {k + 2}): {what} is too large for floating point; "
+            "check the waypoints' units and the robot's limits"
+        )
+
+
 def plan(
     waypoints: np.ndarray,
     limits: SegmentLimits,
@@ -157,7 +170,9 @@ def plan(
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
     waypoints = np.asarray(waypoints, float)
     planning = limits.smallest() if method == "reference" else limits
-    delta = np.diff(waypoints, axis=0)
+    with np.errstate(over="ignore", invalid="ignore"):  # reported by check_finite instead
+        delta = np.diff(waypoints, axis=0)
+    check_finite(delta, "the step between its waypoints")
     size = np.abs(delta)
     moving = size.max(axis=1, initial=0.0) > 0.0
     max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
@@ -168,6 +183,8 @@ def plan(
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
     used = [lim[rows, np.maximum(max_joint, 0)] * f.min(axis=1) for lim, f in zip(planning.quantities(), factors)]
     profiles = plan_profiles(d_max, *used)
+    with np.errstate(over="ignore"):
+        check_finite(np.cumsum(profiles.duration), "the time to its end")
     starts = np.concatenate([[0.0], np.cumsum(profiles.duration)[:-1]]) if len(profiles) else np.zeros(0)
     return Trajectory(
         joint_names=tuple(joint_names),

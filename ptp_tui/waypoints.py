@@ -42,9 +42,11 @@ def read_waypoints(
         raise PtpError(f"{path}: no such waypoint file")
     if path.suffix.lower() == ".parquet":
         header, rows, lines = _parquet_rows(path)
+        where = "columns"
     else:
-        header, rows, lines = _csv_rows(path)
-    order = _column_order(path, header, rows, joint_names)
+        header, rows, lines, header_line = _csv_rows(path)
+        where = f"line {header_line}"
+    order = _column_order(path, where, header, rows, joint_names)
     values = np.array([[row[c] for c in order] for row in rows], float).reshape(len(rows), len(joint_names))
     if degrees:
         values = np.deg2rad(values)
@@ -52,10 +54,12 @@ def read_waypoints(
         raise PtpError(f"{path}: {len(values)} waypoint(s); a trajectory needs at least two")
     if limits is not None:
         _check_limits(path, values, lines, joint_names, limits, degrees)
+    _check_steps(path, values, lines, joint_names)
     return Waypoints(values, tuple(joint_names), str(path), tuple(lines))
 
 
-def _csv_rows(path: Path) -> tuple[list[str] | None, list[list[float]], list[int]]:
+def _csv_rows(path: Path) -> tuple[list[str] | None, list[list[float]], list[int], int]:
+    """Header (None if the first line holds numbers), rows, their line numbers, and the header's line."""
     try:
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -69,6 +73,9 @@ def _csv_rows(path: Path) -> tuple[list[str] | None, list[list[float]], list[int
     sep = _separator(entries[0][1])
     first = _split(entries[0][1], sep)
     header = None if all(_is_number(c) for c in first) else first
+    if header is not None and "" in header:
+        col = header.index("") + 1
+        raise PtpError(f"{path}: line {entries[0][0]}: column {col} of the header has no name (a separator too many?)")
     body = entries[1:] if header is not None else entries
     width = len(first)
     rows, lines = [], []
@@ -78,7 +85,7 @@ def _csv_rows(path: Path) -> tuple[list[str] | None, list[list[float]], list[int
             raise PtpError(f"{path}: line {n}: {len(cells)} values, expected {width} (one per column of the header)")
         rows.append([_cell(path, n, i, c, header) for i, c in enumerate(cells)])
         lines.append(n)
-    return header, rows, lines
+    return header, rows, lines, entries[0][0]
 
 
 def _separator(line: str) -> str | None:
@@ -131,7 +138,9 @@ def _parquet_rows(path: Path) -> tuple[list[str], list[list[float]], list[int]]:
     return header, rows, list(range(1, len(rows) + 1))
 
 
-def _column_order(path: Path, header: list[str] | None, rows: list[list[float]], names: tuple[str, ...]) -> list[int]:
+def _column_order(
+    path: Path, where: str, header: list[str] | None, rows: list[list[float]], names: tuple[str, ...]
+) -> list[int]:
     """Column index of each robot joint, from the header (robot names or j1..jn)."""
     n = len(names)
     if header is None:
@@ -140,7 +149,7 @@ def _column_order(path: Path, header: list[str] | None, rows: list[list[float]],
         return list(range(n))
     dupes = sorted({h for h in header if header.count(h) > 1})
     if dupes:
-        raise PtpError(f"{path}: line 1: column(s) {', '.join(dupes)} appear more than once")
+        raise PtpError(f"{path}: {where}: column(s) {', '.join(dupes)} appear more than once")
     if set(header) == set(names):
         return [header.index(name) for name in names]
     generic = [GENERIC.match(h) for h in header]
@@ -153,7 +162,20 @@ def _column_order(path: Path, header: list[str] | None, rows: list[list[float]],
         parts.append(f"unknown joint(s) {', '.join(unknown)}")
     if missing:
         parts.append(f"missing joint(s) {', '.join(missing)}")
-    raise PtpError(f"{path}: line 1: {'; '.join(parts)}; the robot's joints are {', '.join(names)} (or use j1..j{n})")
+    raise PtpError(f"{path}: {where}: {'; '.join(parts)}; the robot's joints are {', '.join(names)} (or use j1..j{n})")
+
+
+def _check_steps(path: Path, values: np.ndarray, lines: list[int], names: tuple[str, ...]) -> None:
+    """Finite values whose difference overflows (unbounded joints, absurd units) cannot be planned."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        finite = np.isfinite(np.diff(values, axis=0))
+    if finite.all():
+        return
+    row, col = map(int, np.argwhere(~finite)[0])
+    raise PtpError(
+        f"{path}: line {lines[row + 1]}, joint {names[col]}: the step from {values[row, col]:.6g} to "
+        f"{values[row + 1, col]:.6g} rad is too large to compute with; check the file's units"
+    )
 
 
 def _check_limits(
