@@ -84,8 +84,14 @@ def plan(
     degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Write samples.parquet and segments.parquet here.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")] = False,
+    verify: Annotated[
+        bool, typer.Option("--verify/--no-verify", help="Check every limit and joint torque along the whole motion.")
+    ] = True,
+    torque_safe: Annotated[
+        bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
+    ] = False,
 ) -> None:
-    """Plan a trajectory through a waypoint file and print it per segment."""
+    """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import plan_robot, trajectory_summary
     from ptp_tui.robot import load_robot
     from ptp_tui.waypoints import read_waypoints
@@ -95,37 +101,100 @@ def plan(
     bot = guarded(2, lambda: load_robot(robot))
     points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees))
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel) for m in methods])
+    safe = guarded(2, lambda: make_torque_safe(bot, trajs, config, accel, rate)) if torque_safe else []
+    trajs = [s.trajectory for s in safe] or trajs
+    reports = guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate)) if verify else []
     if out is not None:
         from ptp_tui.results import run_parameters  # polars loads only when writing
 
-        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel)))
+        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
     summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
-        typer.echo(json.dumps({**header, "trajectories": summaries, "comparison": comparison(summaries)}, indent=2))
+        checks = check_summaries(safe, reports)
+        typer.echo(json.dumps({**header, "trajectories": summaries, "comparison": comparison(summaries), **checks}, indent=2))
+        exit_if_failed(reports, str(waypoints))
         return
     from ptp_tui.report import format_comparison, format_plan
 
     for s in summaries:
         typer.echo(format_plan(s, bot.name, header["config"]))
+    echo_checks(safe, reports, str(waypoints))
     if len(summaries) > 1:
         typer.echo(format_comparison(summaries))
     if out is not None:
         typer.echo(f"wrote {out / 'segments.parquet'}" + ("" if rate == 0 else f" and {out / 'samples.parquet'}"))
+        if reports:
+            typer.echo(f"wrote {out / 'verify.parquet'}" + ("" if all(r.ok for r in reports) else " (verification FAILED)"))
+    exit_if_failed(reports, str(waypoints))
 
 
-def write_plan(trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None) -> None:
-    """Write the segments (with the `run` parameters) and, at a positive rate, samples of every trajectory."""
+def write_plan(
+    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None
+) -> None:
+    """Write the segments (with the `run` parameters), at a positive rate the samples, and the verification
+    `reports` of every trajectory (without reports, a verify.parquet left from an earlier run is removed)."""
     import polars as pl
 
-    from ptp_tui.results import samples_frame, segments_frame, write_atomic
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_atomic
 
     try:
         write_atomic(pl.concat([segments_frame(t, source, run) for t in trajs]), out / "segments.parquet")
         if rate > 0:
             write_atomic(pl.concat([samples_frame(t, rate, source) for t in trajs]), out / "samples.parquet")
+        if reports:
+            write_atomic(pl.concat([verify_frame(r, source, run) for r in reports]), out / "verify.parquet")
+        else:
+            (out / "verify.parquet").unlink(missing_ok=True)
     except OSError as exc:
         raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
+
+
+def make_torque_safe(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
+    """--torque-safe: every trajectory re-planned within rated torque (torque_safe.py)."""
+    from ptp_tui.torque_safe import torque_safe_plan
+
+    return [torque_safe_plan(bot, t, config, accel, rate) for t in trajs]
+
+
+def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
+    """The verification report of every trajectory against the robot's own limits (verify.py)."""
+    from ptp_tui.verify import verify_plan
+
+    return [verify_plan(bot, t, config, accel, rate) for t in trajs]
+
+
+def check_summaries(safe: list, reports: list) -> dict[str, Any]:
+    """The --json blocks of --torque-safe and verification (absent when they did not run)."""
+    from ptp_tui.torque_safe import torque_safe_summary
+    from ptp_tui.verify import report_summary
+
+    blocks: dict[str, Any] = {}
+    if safe:
+        blocks["torque_safe"] = [torque_safe_summary(s) for s in safe]
+    if reports:
+        blocks["verification"] = [report_summary(r) for r in reports]
+    return blocks
+
+
+def echo_checks(safe: list, reports: list, source: str) -> None:
+    """Print what --torque-safe changed and the verdict of every verification."""
+    from ptp_tui.verify_text import format_torque_safe, format_verdict
+
+    for s in safe:
+        typer.echo(format_torque_safe(s, source), nl=False)
+    for r in reports:
+        typer.echo(format_verdict(r, source), nl=False)
+
+
+def exit_if_failed(reports: list, source: str) -> None:
+    """Exit 1 with the worst violation (joint, quantity, time, value) when any verification failed."""
+    failed = [v for r in reports for v in r.violations()[:1]]
+    if failed:
+        from ptp_tui.verify_text import format_violation
+
+        worst = max(failed, key=lambda v: v.utilisation)
+        fail(f"{source}: verification failed: {format_violation(worst)}", 1)
 
 
 def comparison(summaries: list[dict]) -> dict[str, Any] | None:
@@ -135,6 +204,58 @@ def comparison(summaries: list[dict]) -> dict[str, Any] | None:
     from ptp_tui.report import time_ratios
 
     return time_ratios(summaries)
+
+
+@app.command("verify")
+def verify_command(
+    out_dir: Annotated[Path, typer.Argument(help="A folder written by `ptp plan --out` or `ptp batch`.")],
+    robot: Annotated[
+        str | None, typer.Option("--robot", "-r", help="Robot to check against. [default: the one the results record]")
+    ] = None,
+    write: Annotated[bool, typer.Option("--write", help="(Re)write OUT_DIR/verify.parquet with these results.")] = False,
+    brief: Annotated[bool, typer.Option("--brief", help="One verdict per trajectory, not a table per joint.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the reports as JSON on stdout.")] = False,
+) -> None:
+    """Re-check written results without re-planning: every limit and joint torque (exit 1 if any fails)."""
+    from ptp_tui.recheck import recheck
+
+    if not out_dir.is_dir():
+        fail(f"{out_dir}: no such folder", 2)
+    results = guarded(2, lambda: recheck(out_dir, robot))
+    if write:
+        guarded(1, lambda: write_rechecks(results, out_dir))
+    if as_json:
+        from ptp_tui.verify import report_summary
+
+        rows = [
+            {"source": r.source, "method": r.method, "robot": r.robot.name, **report_summary(r.report),
+             "samples_ok": r.samples_ok, "sample_error": r.sample_error, "sample_time": r.sample_time}
+            for r in results
+        ]
+        typer.echo(json.dumps(rows, indent=2))
+    else:
+        from ptp_tui.verify_text import format_report, format_samples, format_verdict
+
+        for r in results:
+            typer.echo((format_verdict if brief else format_report)(r.report, r.source), nl=False)
+            typer.echo(format_samples(r.sample_error, r.sample_time), nl=False)
+    for r in results:
+        exit_if_failed([r.report], r.source)
+        if not r.samples_ok:
+            fail(f"{out_dir / 'samples.parquet'}: {r.source} ({r.method}) is not the trajectory of segments.parquet", 1)
+
+
+def write_rechecks(results: list, out_dir: Path) -> None:
+    """Write the reports of `ptp verify` as OUT_DIR/verify.parquet."""
+    import polars as pl
+
+    from ptp_tui.results import run_parameters, verify_frame, write_atomic
+
+    frames = [verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)) for r in results]
+    try:
+        write_atomic(pl.concat(frames), out_dir / "verify.parquet")
+    except OSError as exc:
+        raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
 
 
 @app.command()

@@ -154,3 +154,34 @@ def write_atomic(frame: pl.DataFrame, path: Path) -> None:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+# Verification (verify.py): for every trajectory, segment, joint and quantity, the worst sample.
+VERIFY_SCHEMA = {
+    "source": pl.String, "method": pl.String, "segment": pl.Int32, "joint": pl.String, "quantity": pl.String,
+    "unit": pl.String, "value": pl.Float64, "limit": pl.Float64, "utilisation": pl.Float64, "time": pl.Float64,
+    "passed": pl.Boolean, **RUN_COLUMNS,
+}
+
+
+def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+    """A `verify.VerifyReport` as rows by segment, joint and quantity: worst value, limit, utilisation, time, pass."""
+    from ptp_tui.verify import UNITS
+
+    n_q, n_s, n_j = report.value.shape
+    rows = n_q * n_s * n_j
+
+    def flat(values: np.ndarray) -> np.ndarray:
+        return np.transpose(values, (1, 2, 0)).ravel()
+
+    quantities = np.tile(np.array(report.quantities, dtype=object), n_s * n_j)
+    data = {
+        "source": [source] * rows, "method": [report.method] * rows,
+        "segment": np.repeat(np.arange(n_s), n_j * n_q).astype(np.int32),
+        "joint": np.tile(np.repeat(np.array(report.joint_names, dtype=object), n_q), n_s),
+        "quantity": quantities, "unit": [UNITS[q] for q in quantities],
+        "value": flat(report.value), "limit": flat(report.limit), "utilisation": flat(report.utilisation),
+        "time": flat(report.time), "passed": flat(report.passed),
+    }
+    data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
+    return pl.DataFrame(data, schema=VERIFY_SCHEMA)

@@ -14,11 +14,13 @@ to hold its path against gravity and friction, and is reported as an error.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ptp_tui.errors import PtpError
-from ptp_tui.planner import SegmentLimits, Trajectory, plan
+from ptp_tui.limits import segment_limits
+from ptp_tui.planner import METHODS, SegmentLimits, Trajectory, plan
 from ptp_tui.robot import Robot
 from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
 
@@ -58,6 +60,8 @@ def torque_safe(
     """
     if not robot.has_dynamics or any(j.rated_torque is None for j in robot.joints):
         raise PtpError(f"robot {robot.name}: --torque-safe needs a dynamic model (a URDF) and rated torques")
+    if traj.method not in METHODS:
+        raise PtpError(f"--torque-safe re-plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
     rated = np.array([j.rated_torque for j in robot.joints])
     failing = torque_use(robot, traj, rated, rate) > 1.0 + TOLERANCE
     if not failing.any():
@@ -73,6 +77,25 @@ def torque_safe(
             return TorqueSafePlan(result, factors, traj.total_time)
         factors = np.where(still[:, None], factors * (1.0 - precision) ** np.array([1.0, 2.0, 3.0]), factors)
     raise PtpError(f"segments {', '.join(str(k + 1) for k in np.flatnonzero(still))}: could not be brought within rated torque")
+
+
+def torque_safe_plan(
+    robot: Robot, traj: Trajectory, config: str | None = None, accel: str = "paper", rate: float = RATE
+) -> TorqueSafePlan:
+    """`torque_safe` under the robot's own limits at the trajectory's waypoints (what `ptp plan --torque-safe` does)."""
+    return torque_safe(robot, traj, segment_limits(robot, traj.waypoints, config, accel), rate)
+
+
+def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
+    """Plain data for --json: the time before and after, and the factors of every slowed segment."""
+    return {
+        "method": result.trajectory.method, "time_before": result.time_before,
+        "time_after": result.trajectory.total_time, "time_cost": result.time_cost,
+        "slowed": [
+            {"segment": int(k), "velocity_factor": float(v), "acceleration_factor": float(a), "jerk_factor": float(j)}
+            for k, (v, a, j) in zip(result.slowed, result.factors[result.slowed])
+        ],
+    }
 
 
 def _search(

@@ -15,11 +15,12 @@ kind of trajectory is verified by the same code.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
+from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
 
@@ -42,8 +43,8 @@ UNITS = {
 
 
 @dataclass(frozen=True)
-class Violation:
-    """One failed check: which joint and quantity, where, its value and the limit it broke."""
+class Finding:
+    """One check of one joint in one segment: the worst value, its limit, how much of it is used, where, pass."""
 
     joint: str
     quantity: str
@@ -52,6 +53,7 @@ class Violation:
     value: float
     limit: float
     utilisation: float
+    passed: bool
 
 
 @dataclass(frozen=True)
@@ -60,8 +62,8 @@ class VerifyReport:
 
     `value` is the quantity at its worst sample (signed; for continuity the jump, for
     waypoints the distance), `limit` what it is checked against there, `utilisation`
-    how much of the limit it uses (above 1 + tolerance fails), `time` where it is.
-    A trajectory with no segments is reported as one segment at rest.
+    how much of the limit it uses (above 1 + tolerance fails; NaN fails), `time` where
+    it is. A trajectory with no segments is reported as one segment at rest.
     """
 
     joint_names: tuple[str, ...]
@@ -90,21 +92,34 @@ class VerifyReport:
     def row(self, quantity: str) -> int:
         return self.quantities.index(quantity)
 
-    def violations(self) -> list[Violation]:
+    def violations(self) -> list[Finding]:
         """Every failed (quantity, segment, joint), worst first."""
-        found = [self._violation(*index) for index in zip(*np.nonzero(~self.passed))]
-        return sorted(found, key=lambda v: -v.utilisation)
+        return sorted((self.finding(*i) for i in zip(*np.nonzero(~self.passed))), key=_badness)
 
-    def worst_segment(self) -> np.ndarray:
-        """Per quantity and joint, the segment where utilisation peaks, shape (n_quantities, n_joints)."""
-        return np.nan_to_num(self.utilisation, nan=-1.0).argmax(axis=1)
+    def peaks(self) -> list[Finding]:
+        """Per quantity and joint, the finding of the segment where utilisation peaks (quantity-major order)."""
+        worst = self._score().argmax(axis=1)
+        return [self.finding(q, worst[q, j], j) for q in range(len(self.quantities)) for j in range(len(self.joint_names))]
 
-    def _violation(self, q: int, k: int, j: int) -> Violation:
-        return Violation(
+    def worst(self, quantity: str) -> Finding:
+        """The finding of highest utilisation over all joints and segments for one quantity."""
+        q = self.row(quantity)
+        k, j = np.unravel_index(self._score()[q].argmax(), self.value.shape[1:])
+        return self.finding(q, k, j)
+
+    def finding(self, q: int, k: int, j: int) -> Finding:
+        return Finding(
             joint=self.joint_names[j], quantity=self.quantities[q], segment=int(k), time=float(self.time[q, k, j]),
             value=float(self.value[q, k, j]), limit=float(self.limit[q, k, j]),
-            utilisation=float(self.utilisation[q, k, j]),
+            utilisation=float(self.utilisation[q, k, j]), passed=bool(self.passed[q, k, j]),
         )
+
+    def _score(self) -> np.ndarray:
+        return np.nan_to_num(self.utilisation, nan=np.inf)
+
+
+def _badness(f: Finding) -> float:
+    return -np.inf if np.isnan(f.utilisation) else -f.utilisation
 
 
 def verify(
@@ -114,14 +129,16 @@ def verify(
     rate: float = RATE,
     tolerance: float = TOLERANCE,
     waypoint_tolerance: float = WAYPOINT_TOLERANCE,
+    times: np.ndarray | None = None,
 ) -> VerifyReport:
     """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones).
 
-    Torque is checked only where the robot has a dynamic model and rated torques.
+    Samples are `check_times(traj, rate)` plus any given `times`. Torque is checked
+    only where the robot has a dynamic model and rated torques.
     """
     n_seg = max(traj.n_segments, 1)
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
-    t = check_times(traj, rate)
+    t = check_times(traj, rate, times=times)
     state = traj.evaluate(t)
     seg = traj.segment_at(t)
     checks: dict[str, tuple[np.ndarray, ...]] = {
@@ -148,14 +165,39 @@ def verify(
     return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, int(t.size))
 
 
-def check_times(traj: Any, rate: float = RATE, per_phase: int = PER_PHASE) -> np.ndarray:
-    """Sample times: the grid at `rate`, `per_phase` points inside every phase, and both sides of each boundary."""
+def verify_plan(
+    robot: Robot, traj: Any, config: str | None = None, accel: str = "paper", rate: float = RATE,
+    times: np.ndarray | None = None,
+) -> VerifyReport:
+    """Verify `traj` against `robot`'s own limits at the trajectory's waypoints (what `ptp plan` checks)."""
+    return verify(traj, robot, segment_limits(robot, traj.waypoints, config, accel), rate, times=times)
+
+
+def report_summary(report: VerifyReport) -> dict[str, Any]:
+    """The report as plain JSON-ready data: verdict, per joint and quantity peaks, and every violation."""
+
+    def plain(f: Finding) -> dict[str, Any]:
+        return {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in asdict(f).items()}
+
+    return {
+        "method": report.method, "passed": report.ok, "n_samples": report.n_samples, "tolerance": report.tolerance,
+        "peaks": [plain(f) for f in report.peaks()], "violations": [plain(f) for f in report.violations()],
+    }
+
+
+def check_times(
+    traj: Any, rate: float = RATE, per_phase: int = PER_PHASE, times: np.ndarray | None = None
+) -> np.ndarray:
+    """Sample times: grids at RATE and at `rate` (the written samples'), `per_phase` points inside every
+    phase, both sides of every phase boundary, and any given `times` within the motion."""
     bounds = traj.phase_times()
     fractions = np.arange(1, per_phase) / per_phase
     inside = (bounds[:-1, None] + np.diff(bounds)[:, None] * fractions).ravel()
     edges = np.concatenate([bounds - EDGE, bounds + EDGE])
     edges = edges[(edges > 0.0) & (edges < traj.total_time)]
-    return np.unique(np.concatenate([traj.sample_times(rate), inside, edges]))
+    grids = [traj.sample_times(r) for r in {RATE, rate} if r > 0]
+    given = np.empty(0) if times is None else np.clip(np.asarray(times, float), 0.0, traj.total_time)
+    return np.unique(np.concatenate([*grids, inside, edges, given]))
 
 
 def joint_torques(robot: Robot, state: State) -> np.ndarray:

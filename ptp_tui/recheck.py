@@ -1,0 +1,112 @@
+"""Re-verify written results without re-planning (`ptp verify OUT_DIR`).
+
+Each (source, method) trajectory is rebuilt exactly from segments.parquet, its robot
+loaded from the run parameters recorded there (or the one given), and verified at
+its own samples' times as well as densely. Where samples.parquet exists, its values
+must also be the trajectory's at those times, so the samples a user reads are the
+motion that was verified.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+
+from ptp_tui.errors import PtpError
+from ptp_tui.results import trajectory_from_segments
+from ptp_tui.robot import Robot, load_robot
+from ptp_tui.verify import TOLERANCE, VerifyReport, verify_plan
+
+STATE_COLUMNS = ("q", "qd", "qdd", "qddd")
+
+
+@dataclass(frozen=True)
+class Recheck:
+    """The verification of one written trajectory, and how far its written samples are from it."""
+
+    source: str
+    method: str
+    robot: Robot
+    config: str | None
+    accel: str
+    report: VerifyReport
+    sample_error: float | None  # largest |written - evaluated| / (1 + |evaluated|) over q..qddd; None without samples
+    sample_time: float | None  # where it is
+
+    @property
+    def samples_ok(self) -> bool:
+        return self.sample_error is None or self.sample_error <= TOLERANCE
+
+    @property
+    def ok(self) -> bool:
+        return self.report.ok and self.samples_ok
+
+
+def recheck(out_dir: Path, robot: str | None = None) -> list[Recheck]:
+    """Verify every trajectory written in `out_dir`; `robot` (name or folder) overrides the recorded one."""
+    segments = _read(out_dir / "segments.parquet", required=True)
+    samples = _read(out_dir / "samples.parquet", required=False)
+    robots: dict[tuple, Robot] = {}
+    results = []
+    for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
+        run = frame.row(0, named=True)
+        key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
+        if key not in robots:
+            robots[key] = _robot(out_dir, robot, run)
+        bot = robots[key]
+        traj = trajectory_from_segments(frame)
+        written = None if samples is None else samples.filter((pl.col("source") == source) & (pl.col("method") == method))
+        times = None if written is None else np.unique(written["t"].to_numpy())
+        accel = run.get("accel") or "paper"
+        config = run.get("config") if not bot.has_dynamics else None
+        report = verify_plan(bot, traj, config, accel, times=times)
+        error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
+        results.append(Recheck(str(source), str(method), bot, config, accel, report, error, when))
+    return results
+
+
+def _read(path: Path, required: bool) -> pl.DataFrame | None:
+    if not path.is_file():
+        if required:
+            raise PtpError(f"{path}: no such file; `ptp verify` reads the folder `ptp plan --out` or `ptp batch` wrote")
+        return None
+    try:
+        return pl.read_parquet(path)
+    except (OSError, pl.exceptions.PolarsError) as exc:
+        raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
+
+
+def _robot(out_dir: Path, given: str | None, run: dict) -> Robot:
+    """The robot a run was planned with: `given`, else its recorded folder or bundled name, with its recorded
+    torque margin and time to reach constant acceleration (they set the limits)."""
+    name = given or _recorded(run)
+    if name is None:
+        raise PtpError(f"{out_dir / 'segments.parquet'}: no robot is recorded for {run['source']}; pass --robot")
+    bot = load_robot(name)
+    changes = {k: run[k] for k in ("torque_margin", "accel_time") if run.get(k) is not None and given is None}
+    return replace(bot, **changes) if changes else bot
+
+
+def _recorded(run: dict) -> str | None:
+    folder = run.get("robot_folder")
+    if folder and Path(folder).is_dir():
+        return folder
+    return run.get("robot")
+
+
+def _sample_error(traj: object, written: pl.DataFrame) -> tuple[float, float]:
+    """Largest relative difference between written samples and the trajectory at their times, and where."""
+    names = list(traj.joint_names)
+    wide = {c: written.pivot(on="joint", index="t", values=c).sort("t") for c in STATE_COLUMNS}
+    t = wide["q"]["t"].to_numpy()
+    state = traj.evaluate(t)
+    worst, when = 0.0, 0.0
+    for c in STATE_COLUMNS:
+        exact = getattr(state, c)
+        error = np.nan_to_num(np.abs(wide[c].select(names).to_numpy() - exact) / (1.0 + np.abs(exact)), nan=np.inf)
+        if error.size and error.max() > worst:
+            worst, when = float(error.max()), float(t[np.unravel_index(error.argmax(), error.shape)[0]])
+    return worst, when
