@@ -272,6 +272,50 @@ def robots() -> None:
             typer.echo(f"{folder.name:<10} unusable: {exc}")
 
 
+@app.command()
+def tui(
+    path: Annotated[
+        Path | None,
+        typer.Argument(
+            help="A results folder (every segments*.parquet under it) or a waypoint file (needs --robot). "
+            "Without it: the paper's Table 6 (on paper6 unless --robot says otherwise)."
+        ),
+    ] = None,
+    robot: Annotated[
+        str | None, typer.Option("--robot", "-r", help="Robot to plan a waypoint file on (see `ptp robots`).")
+    ] = None,
+    config: ConfigOpt = None,
+    method: Annotated[
+        list[str] | None, typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.")
+    ] = None,
+    accel: AccelOpt = "paper",
+    degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
+) -> None:
+    """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
+    from ptp_tui.planner import METHODS
+    from ptp_tui.robot import load_robot
+    from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
+    from ptp_tui.waypoints import read_waypoints
+
+    methods = tuple(check_methods(method or list(METHODS)))
+    if path is not None and not path.exists():
+        fail(f"{path}: no such results folder or waypoint file", 1)
+    session = Session()
+    if path is not None and path.is_dir():
+        if robot is not None:
+            fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
+        guarded(1, lambda: session.add_results(path))
+    else:
+        if path is not None and robot is None:
+            fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
+        source = EXAMPLE if path is None else path
+        bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
+        points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees))
+        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel))
+    from ptp_tui.tui.app import PtpApp
+
+    PtpApp(session).run()
+
 def main() -> None:
     """Console entry point."""
     try:

@@ -1,0 +1,86 @@
+"""Modal screens: the help screen (`?`) and a path prompt used to save and open results."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Vertical, VerticalScroll
+from textual.screen import ModalScreen
+from textual.widgets import Input, Label, Markdown, Static
+
+from ptp_tui.errors import PtpError
+
+HELP = """\
+# ptp_tui: keys
+
+| key | what it does |
+|---|---|
+| `1` to `5` | views: Browse, Joints, Plot, Compare, What-if |
+| `[` `]` | previous / next segment |
+| `{` `}` | previous / next trajectory |
+| `p` `v` `a` `k` | plot position, velocity, acceleration, jerk |
+| `t` | plot joint torque (robots with a dynamic model) |
+| `j` `J` | plot the next / previous joint, or all joints |
+| `w` | what-if: change method, configuration, acceleration mode, torque margin, accel time |
+| `r` | undo the what-if changes of the trajectory |
+| `s` | save the trajectory (segments.parquet, samples.parquet) into a folder |
+| `o` | open a results folder, or a waypoint file planned on the current robot |
+| `tab` | move between the tables and fields of a view |
+| `?` | this help; `escape` closes it |
+| `q` | quit |
+
+# What the columns mean
+
+- **max**: the joint with the largest displacement in the segment; it is planned as a
+  double-S profile and every other joint follows it in proportion (paper Section V).
+- **DSF**: displacement scale factor, the joint's displacement over the max joint's (eq. 18).
+- **VSF, ASF, JSF**: velocity, acceleration and jerk scale factors (eqs. 19 to 21): how much the
+  max joint's limit must shrink so this joint stays within its own. Yellow: below 1, the joint
+  binds the segment.
+- **VSF_o, ASF_o, JSF_o**: the smallest factor of all joints, the one applied (operational).
+- **limited by**: which joint's velocity (v), acceleration (a) and jerk (j) limit the profile
+  actually reaches.
+- **v lim, a lim, j lim**: the limits the method planned against in that segment (the
+  reference method uses the smallest limit of all joints, Section VII).
+- The plot marks the chosen segment between two vertical lines; dotted lines are the limits.
+- A trajectory marked `*` carries what-if changes; "was" gives its time as opened.
+"""
+
+
+class HelpScreen(ModalScreen[None]):
+    """Key bindings and a glossary of the tables' columns."""
+
+    BINDINGS = [Binding("escape,question_mark,q", "dismiss", "Close")]
+
+    def compose(self) -> ComposeResult:
+        with VerticalScroll(id="help"):
+            yield Markdown(HELP)
+
+
+class PathPrompt(ModalScreen[str | None]):
+    """Ask for a path and run `action` on it; a PtpError stays on screen, success closes with its message."""
+
+    BINDINGS = [Binding("escape", "dismiss", "Cancel")]
+
+    def __init__(self, title: str, default: str, action: Callable[[str], str]) -> None:
+        super().__init__()
+        self.title_text = title
+        self.default = default
+        self.action = action
+
+    def compose(self) -> ComposeResult:
+        with Vertical(id="prompt"):
+            yield Label(self.title_text)
+            yield Input(self.default, id="prompt-path")
+            yield Static(id="prompt-error")
+            yield Label("enter: ok   escape: cancel", classes="hint")
+
+    def on_input_submitted(self, event: Input.Submitted) -> None:
+        try:
+            message = self.action(event.value.strip())
+        except PtpError as exc:
+            self.query_one("#prompt-error", Static).update(str(exc))
+            return
+        self.dismiss(message)

@@ -1,0 +1,244 @@
+"""A TUI session without any UI: the trajectories on screen and what-if re-planning of them.
+
+Physics stays in the library: a what-if change builds a robot with the new torque
+margin or acceleration time and calls `api.plan_robot` again; widgets only display
+what a `Run` holds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ptp_tui.api import plan_robot
+from ptp_tui.errors import PtpError
+from ptp_tui.planner import METHODS, Trajectory
+from ptp_tui.robot import Robot, load_robot
+from ptp_tui.verify import VerifyReport
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "jobs" / "table6.csv"  # the paper's Table 6
+EXAMPLE_ROBOT = "paper6"
+
+
+@dataclass(frozen=True)
+class Run:
+    """One trajectory on screen and what it was planned with (robot None: unknown, so no what-if)."""
+
+    source: str
+    trajectory: Trajectory
+    robot: Robot | None  # with the run's torque margin and acceleration time
+    config: str | None  # tabulated robots' configuration
+    accel: str  # acceleration mode of dynamic robots
+    original: Run | None = None  # the run as opened, when this one is a what-if change of it
+    note: str = ""  # why the robot is unknown
+
+    @property
+    def method(self) -> str:
+        return self.trajectory.method
+
+    @property
+    def has_torque(self) -> bool:
+        """Joint torques can be computed: the robot is known and has a dynamic model."""
+        return self.robot is not None and self.robot.has_dynamics
+
+    @cached_property
+    def verification(self) -> VerifyReport | None:
+        """Every limit and the joint torques checked along the motion (robots with a dynamic model only)."""
+        if not self.has_torque:
+            return None
+        from ptp_tui.limits import segment_limits
+        from ptp_tui.verify import verify
+
+        own = segment_limits(self.robot, self.trajectory.waypoints, self.config, self.accel)
+        return verify(self.trajectory, self.robot, own)
+
+    def settings(self) -> dict[str, Any]:
+        """What a what-if change can change, as `Session.change` keywords."""
+        bot = self.robot
+        return {
+            "method": self.method, "config": self.config, "accel": self.accel,
+            "torque_margin": bot.torque_margin if bot else None, "accel_time": bot.accel_time if bot else None,
+        }
+
+    def parameters(self) -> dict[str, Any]:
+        """The run's results.RUN_COLUMNS values."""
+        from ptp_tui.results import run_parameters
+
+        return run_parameters(self.robot, self.config, self.accel) if self.robot else {}
+
+
+class Session:
+    """The runs on screen; what-if changes replace a run by a re-planned one and remember the original."""
+
+    def __init__(self) -> None:
+        self.runs: list[Run] = []
+        self.notes: list[str] = []  # problems met while opening, shown once on screen
+
+    def add_waypoints(
+        self,
+        path: str | Path,
+        robot: str | Path | Robot,
+        config: str | None = None,
+        methods: tuple[str, ...] = METHODS,
+        accel: str = "paper",
+        degrees: bool = False,
+    ) -> list[Run]:
+        """Read a waypoint file and plan it on `robot` with each method."""
+        from ptp_tui.waypoints import read_waypoints
+
+        bot = robot if isinstance(robot, Robot) else load_robot(robot)
+        points = read_waypoints(path, bot.joint_names, bot.position_limits, degrees)
+        return self.add_plans(str(path), points.positions, bot, config, methods, accel)
+
+    def add_plans(
+        self,
+        source: str,
+        positions: np.ndarray,
+        robot: Robot,
+        config: str | None = None,
+        methods: tuple[str, ...] = METHODS,
+        accel: str = "paper",
+    ) -> list[Run]:
+        """Plan `positions` (n_points, n_joints, rad) on `robot` with each method and add the runs."""
+        config = None if robot.has_dynamics else (config or robot.default_config)
+        runs = [Run(source, plan_robot(robot, positions, m, config, accel), robot, config, accel) for m in methods]
+        self.runs.extend(runs)
+        return runs
+
+    def add_results(self, folder: str | Path) -> list[Run]:
+        """Read every trajectory written under `folder` and add the runs."""
+        from ptp_tui.tui.loader import read_results
+
+        written, problems = read_results(Path(folder))
+        self.notes.extend(problems)
+        robots: dict[tuple, tuple[Robot | None, str]] = {}
+        runs = []
+        for w in written:
+            key = tuple(w.run.get(k) for k in ("robot", "robot_folder", "torque_margin", "accel_time"))
+            if key not in robots:
+                robots[key] = _written_robot(w.run)
+            bot, note = robots[key]
+            if bot is not None and bot.joint_names != w.trajectory.joint_names:
+                theirs = ", ".join(w.trajectory.joint_names)
+                bot, note = None, f"robot {bot.name}'s joints ({', '.join(bot.joint_names)}) are not the results' ({theirs})"
+            runs.append(Run(w.source, w.trajectory, bot, w.run.get("config"), w.run.get("accel") or "paper", note=note))
+        self.runs.extend(runs)
+        return runs
+
+    def change(self, index: int, **changes: Any) -> Run:
+        """Re-plan run `index` with changed method, config, accel, torque_margin or accel_time.
+
+        Changing nothing keeps the run; changing everything back restores the run as opened.
+        """
+        run = self.runs[index]
+        current = run.settings()
+        if all(current.get(key) == value for key, value in changes.items()):
+            return run
+        original = run.original or run
+        new = replan(run, **changes)
+        self.runs[index] = original if new.settings() == original.settings() else replace(new, original=original)
+        return self.runs[index]
+
+    def reset(self, index: int) -> Run:
+        """Undo every what-if change of run `index`."""
+        self.runs[index] = self.runs[index].original or self.runs[index]
+        return self.runs[index]
+
+    def comparison(self, index: int) -> list[Run]:
+        """Run `index` and the same waypoints with every other method, in METHODS order.
+
+        With the robot known the other methods are planned with the run's parameters;
+        otherwise the unchanged runs of the same source stand in.
+        """
+        run = self.runs[index]
+        out = []
+        for method in METHODS:
+            if method == run.method:
+                out.append(run)
+            elif run.robot is not None:
+                out.append(replan(run, method=method))
+            else:
+                out.extend(r for r in self.runs if r.source == run.source and r.method == method and not r.original)
+        return out
+
+    def save(self, index: int, folder: str | Path, rate: float = 1000.0) -> Path:
+        """Write run `index` as segments.parquet, samples.parquet at `rate` Hz and, for robots with a
+        dynamic model, verify.parquet into `folder`."""
+        from ptp_tui.cli import write_plan
+
+        run = self.runs[index]
+        folder = Path(folder).expanduser()
+        if folder.exists() and not folder.is_dir():
+            raise PtpError(f"{folder}: exists and is not a folder; choose a folder to save into")
+        reports = [run.verification] if run.verification else None
+        write_plan([run.trajectory], folder, rate, run.source, run.parameters(), reports)
+        return folder / "segments.parquet"
+
+
+def replan(
+    run: Run,
+    method: str | None = None,
+    config: str | None = None,
+    accel: str | None = None,
+    torque_margin: float | None = None,
+    accel_time: float | None = None,
+) -> Run:
+    """The run planned again on its waypoints with the given parameters changed."""
+    if run.robot is None:
+        raise PtpError(f"{run.source}: what-if needs the robot the results were planned with ({run.note})")
+    method = method or run.method
+    if method not in METHODS:
+        raise PtpError(f"method {method!r} is unknown; expected one of {', '.join(METHODS)}")
+    bot = run.robot
+    if torque_margin is not None:
+        margin = _number("torque margin", torque_margin)
+        if not 0.0 <= margin < 1.0:
+            raise PtpError(f"torque margin must be a fraction of rated torque in [0, 1), got {margin:g}")
+        bot = replace(bot, torque_margin=margin)
+    if accel_time is not None:
+        time = _number("acceleration time", accel_time)
+        if time <= 0.0:
+            raise PtpError(f"acceleration time must be positive (seconds), got {time:g}")
+        bot = replace(bot, accel_time=time)
+    config = None if bot.has_dynamics else (config or run.config)
+    accel = accel or run.accel
+    traj = plan_robot(bot, run.trajectory.waypoints, method, config, accel)
+    return Run(run.source, traj, bot, config, accel)
+
+
+def _number(what: str, value: Any) -> float:
+    """`value` as a finite float, else a PtpError naming `what`."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise PtpError(f"{what}: {value!r} is not a number") from None
+    if not math.isfinite(number):
+        raise PtpError(f"{what} must be a finite number, got {value!r}")
+    return number
+
+
+def _written_robot(run: dict[str, Any]) -> tuple[Robot | None, str]:
+    """The robot written results name (their folder first, then the name), with their margin and time."""
+    names = [run.get("robot_folder"), run.get("robot")]
+    candidates = [n for n in names if n]
+    if not candidates:
+        return None, "the results do not name their robot"
+    problems = []
+    for name in candidates:
+        try:
+            bot = load_robot(name)
+        except PtpError as exc:
+            problems.append(str(exc))
+            continue
+        margin, time = run.get("torque_margin"), run.get("accel_time")
+        return replace(
+            bot,
+            torque_margin=bot.torque_margin if margin is None else margin,
+            accel_time=bot.accel_time if time is None else time,
+        ), ""
+    return None, problems[-1]

@@ -1,0 +1,184 @@
+"""The data tables of the TUI: runs, segments of a run, joints of a segment, method comparison.
+
+Each table only formats what a `Run` (or the library's summaries) already holds.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from rich.text import Text
+from textual.widgets import DataTable
+
+from ptp_tui.api import segment_summary, trajectory_summary
+from ptp_tui.report import time_ratios
+from ptp_tui.tui.session import Run
+
+BOUND = "bold yellow"  # a scale factor below 1: this joint's limit shapes the segment
+MAX_JOINT = "bold cyan"
+
+
+def short_source(source: str) -> str:
+    """A source path relative to the working folder when it lies inside it."""
+    path = Path(source)
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve())) if path.is_absolute() else source
+    except ValueError:
+        return source
+
+
+def number(value: float, digits: int = 4) -> Text:
+    """A right-aligned number with `digits` decimals."""
+    return Text(f"{value + 0.0:.{digits}f}", justify="right")  # + 0.0: no "-0.0000"
+
+
+def factor(value: float) -> Text:
+    """A scale factor, highlighted when it is below 1 (the joint limits the plan)."""
+    return Text(f"{value:.3f}", style=BOUND if value < 1.0 else "", justify="right")
+
+
+class Table(DataTable):
+    """A row-cursor table filled from plain rows; programmatic cursor moves post no messages."""
+
+    def __init__(self, *columns: str, id: str) -> None:
+        super().__init__(id=id, cursor_type="row", zebra_stripes=True)
+        self.add_columns(*columns)
+
+    def fill(self, rows: list[list], row: int = 0) -> None:
+        """Replace every row and put the cursor on `row`, without posting highlight messages."""
+        with self.prevent(DataTable.RowHighlighted):
+            self.clear()
+            self.add_rows(rows)
+        if rows:
+            self.move_to(min(row, len(rows) - 1))
+
+    def move_to(self, row: int) -> None:
+        """Put the cursor on `row` without posting a highlight message."""
+        with self.prevent(DataTable.RowHighlighted):
+            self.move_cursor(row=row, animate=False)
+
+
+class RunsTable(Table):
+    """Every trajectory on screen: source, method, segments, total time, robot; * marks a what-if change."""
+
+    def __init__(self) -> None:
+        super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
+
+    def show(self, runs: list[Run], current: int) -> None:
+        self.fill([_run_row(i, r) for i, r in enumerate(runs)], current)
+
+
+def _run_row(i: int, run: Run) -> list:
+    traj = run.trajectory
+    robot = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else "?"
+    changed = f"was {run.original.trajectory.total_time:.4f}" if run.original else ""
+    return [
+        i + 1, short_source(run.source), run.method, traj.n_segments, number(traj.total_time), robot, changed,
+    ]
+
+
+class SegmentsTable(Table):
+    """One row per segment: timing, max-displacement joint, operational scale factors, limiting joints."""
+
+    def __init__(self) -> None:
+        super().__init__(
+            "seg", "start s", "time s", "max", "disp rad", "VSF_o", "ASF_o", "JSF_o", "limited by",
+            "v rad/s", "a rad/s²", "j rad/s³", id="segments",
+        )
+
+    def show(self, run: Run, current: int) -> None:
+        rows = []
+        for s in segment_summary(run.trajectory):
+            limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
+            rows.append([
+                s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
+                number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
+                number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
+            ])
+        self.fill(rows, current)
+
+
+class JointsTable(Table):
+    """One row per joint of the chosen segment: displacement, DSF, the limits planned against, the scale
+    factors, the peak torque over rated torque (robots with a dynamic model) and the positions."""
+
+    COLUMNS = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
+    TORQUE = ("τ/rated",)
+    POSITIONS = ("q0 rad", "q1 rad")
+
+    def __init__(self) -> None:
+        super().__init__(*self.COLUMNS, *self.POSITIONS, id="joints")
+
+    def show(self, run: Run, segment: int) -> None:
+        traj, k = run.trajectory, segment
+        report = run.verification
+        columns = (*self.COLUMNS, *(self.TORQUE if report else ()), *self.POSITIONS)
+        if tuple(str(c.label) for c in self.columns.values()) != columns:
+            self.clear(columns=True)
+            self.add_columns(*columns)
+        lim = traj.limits
+        rows = []
+        for i, name in enumerate(traj.joint_names):
+            torque = [] if report is None else [use(report.utilisation[report.row("torque"), k, i])]
+            rows.append([
+                Text(name, style=MAX_JOINT if i == traj.max_joint[k] else ""),
+                number(traj.displacement[k, i]), number(traj.dsf[k, i], 3),
+                limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), limit(lim.jerk[k, i]),
+                factor(traj.vsf[k, i]), factor(traj.asf[k, i]), factor(traj.jsf[k, i]), *torque,
+                number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i]),
+            ])
+        self.fill(rows, self.cursor_row)
+
+
+def limit(value: float) -> Text:
+    """A limit with five significant digits (5.69, 4590, 45900), right-aligned."""
+    return Text(f"{value:.5g}", justify="right")
+
+
+def use(ratio: float) -> Text:
+    """A utilisation as a percentage, red above 100 %."""
+    return Text(f"{ratio:.0%}", style="bold red" if ratio > 1.0 else "", justify="right")
+
+
+class CompareTable(Table):
+    """Time per segment and in total of every method, and each one's ratio to the first (proposed)."""
+
+    def __init__(self) -> None:
+        super().__init__(id="compare")  # columns depend on the methods compared: added in `show`
+
+    def show(self, runs: list[Run], segment: int) -> None:
+        summaries = [trajectory_summary(r.trajectory, r.source) for r in runs]
+        table = time_ratios(summaries)
+        methods = table["methods"]
+        first = methods[0]
+        ratio_key = "ratio_to_" + first
+        self.clear(columns=True)
+        self.add_columns("seg", *(f"{m} s" for m in methods), *(f"{m}/{first}" for m in methods[1:]))
+
+        def row(label: object, times: dict[str, float], ratios: dict[str, float | None]) -> list:
+            ratio_cells = [Text("-" if ratios[m] is None else f"{ratios[m]:.3f}", justify="right") for m in methods[1:]]
+            return [label, *(number(times[m]) for m in methods), *ratio_cells]
+
+        rows = [row(s["segment"] + 1, s["times"], s[ratio_key]) for s in table["segments"]]
+        rows.append(row(Text("total", style="bold"), table["total"], table["total_ratio"]))
+        self.fill(rows, segment)
+
+
+class WhatIfTable(Table):
+    """Per segment of a what-if run: its time against the run as opened, and its operational factors."""
+
+    def __init__(self) -> None:
+        super().__init__("seg", "time s", "was s", "change", "VSF_o", "ASF_o", "JSF_o", id="whatif-segments")
+
+    def show(self, run: Run) -> None:
+        before = (run.original or run).trajectory.durations
+        rows = []
+        for s in segment_summary(run.trajectory):
+            k = s["segment"]
+            change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
+            rows.append([
+                k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
+                factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]),
+            ])
+        self.fill(rows, self.cursor_row)

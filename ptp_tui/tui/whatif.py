@@ -1,0 +1,125 @@
+"""The what-if panel: change method, configuration, acceleration mode, torque margin or acceleration time.
+
+Every valid change is posted at once as a `WhatIfPanel.Request`; the app re-plans
+through the session and shows the new run everywhere. Invalid values are shown in
+red under the form and change nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from textual.app import ComposeResult
+from textual.containers import Grid, Horizontal, Vertical
+from textual.message import Message
+from textual.widgets import Button, Input, Label, Select, Static
+
+from ptp_tui.limits import ACCEL_MODES
+from ptp_tui.planner import METHODS
+from ptp_tui.tui.session import Run
+from ptp_tui.tui.tables import WhatIfTable, short_source
+
+
+class WhatIfPanel(Vertical):
+    """A form over the chosen run's planning parameters, with its effect on the total time."""
+
+    class Request(Message):
+        """The user changed a parameter to a valid value: re-plan with `changes`."""
+
+        def __init__(self, changes: dict[str, Any]) -> None:
+            super().__init__()
+            self.changes = changes
+
+    def compose(self) -> ComposeResult:
+        yield Static(id="whatif-title")
+        with Grid(id="whatif-form"):
+            yield Label("method")
+            yield Select([(m, m) for m in METHODS], allow_blank=False, compact=True, id="wi-method")
+            yield Label("configuration")
+            yield Select([], prompt="-", compact=True, id="wi-config")
+            yield Label("acceleration mode")
+            yield Select([(a, a) for a in ACCEL_MODES], allow_blank=False, compact=True, id="wi-accel")
+            yield Label("torque margin")
+            yield Input(type="number", compact=True, id="wi-margin")
+            yield Label("accel time s")
+            yield Input(type="number", compact=True, id="wi-time")
+        with Horizontal(id="whatif-result-row"):
+            yield Static(id="whatif-result")
+            yield Button("Save (s)", compact=True, id="wi-save")
+            yield Button("Reset (r)", compact=True, id="wi-reset")
+        yield Static(id="whatif-error")
+        yield Static(id="whatif-note")
+        yield WhatIfTable()
+
+    def show(self, run: Run) -> None:
+        """Fill the form with `run`'s parameters and say what its changes did."""
+        bot = run.robot
+        self.query_one("#whatif-title", Static).update(f"What-if on {short_source(run.source)}, {run.method}")
+        self.show_error("")
+        config = self.query_one("#wi-config", Select)
+        with self.app.prevent(Select.Changed, Input.Changed):
+            self.query_one("#wi-method", Select).value = run.method
+            config.set_options([(c, c) for c in (bot.configs if bot else ())])
+            if run.config and bot and run.config in bot.configs:
+                config.value = run.config
+            self.query_one("#wi-accel", Select).value = run.accel
+            self.query_one("#wi-margin", Input).value = f"{bot.torque_margin:g}" if bot else ""
+            self.query_one("#wi-time", Input).value = f"{bot.accel_time:g}" if bot else ""
+        dynamic = bool(bot and bot.has_dynamics)
+        for wid, usable in (("#wi-method", bot is not None), ("#wi-config", bot is not None and not dynamic),
+                            ("#wi-accel", dynamic), ("#wi-margin", dynamic), ("#wi-time", dynamic)):
+            self.query_one(wid).disabled = not usable
+        self.query_one("#whatif-note", Static).update(_note(run))
+        self.query_one("#whatif-result", Static).update(_effect(run))
+        self.query_one(WhatIfTable).show(run)
+
+    def show_error(self, message: str) -> None:
+        """Show `message` in red under the form (an empty one hides the line)."""
+        error = self.query_one("#whatif-error", Static)
+        error.update(message)
+        error.display = bool(message)
+
+    def on_select_changed(self, event: Select.Changed) -> None:
+        key = {"wi-method": "method", "wi-config": "config", "wi-accel": "accel"}[event.select.id]
+        if event.value is not Select.NULL:
+            self.post_message(self.Request({key: event.value}))
+
+    def on_input_changed(self, event: Input.Changed) -> None:
+        key = {"wi-margin": "torque_margin", "wi-time": "accel_time"}[event.input.id]
+        if not event.value.strip():
+            return
+        try:
+            value = float(event.value)
+        except ValueError:
+            self.show_error(f"{event.input.id[3:]}: {event.value!r} is not a number")
+            return
+        self.post_message(self.Request({key: value}))
+
+    async def on_button_pressed(self, event: Button.Pressed) -> None:
+        await self.app.run_action("save" if event.button.id == "wi-save" else "reset")
+
+
+def _effect(run: Run) -> str:
+    """The total time now against the run as opened."""
+    now = run.trajectory.total_time
+    if run.original is None:
+        return f"total {now:.4f} s (as opened)"
+    was = run.original.trajectory.total_time
+    change = (now / was - 1.0) * 100.0 if was > 0 else 0.0
+    return f"total {now:.4f} s, was {was:.4f} s ({change:+.2f} %)"
+
+
+def _note(run: Run) -> str:
+    """Which parameters apply to this run's robot, and why the others are off."""
+    bot = run.robot
+    if bot is None:
+        return f"What-if needs the robot: {run.note}."
+    if bot.has_dynamics:
+        return (
+            f"{bot.name} derives its limits from its model: the torque margin is the fraction of rated torque "
+            "kept for the dynamics eq. 17 leaves out; jerk limits are acceleration limits over the accel time."
+        )
+    return (
+        f"{bot.name} has tabulated limits per configuration; the torque margin and accel time "
+        "apply to robots with a dynamic model."
+    )
