@@ -18,6 +18,10 @@ from ptp_tui.errors import PtpError
 from ptp_tui.profile import Profiles, evaluate, plan_profiles
 
 METHODS = ("proposed", "reference")
+# Inside these ranges no intermediate of the planner or of the profiles can overflow or underflow
+# (durations stay below MAX_STEP / LIMIT_RANGE[0] = 1e20 s); they are far wider than any robot's.
+MAX_STEP = 1e10  # rad (or m): the largest step between consecutive waypoints
+LIMIT_RANGE = (1e-10, 1e10)  # velocity, acceleration and jerk limits, rad/s, rad/s^2, rad/s^3 (or m/...)
 
 
 @dataclass(frozen=True)
@@ -143,16 +147,24 @@ def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> 
     return factor
 
 
-def check_finite(values: np.ndarray, what: str) -> None:
-    """Per-segment values too large for floating point (a unit mistake, absurd limits) are a user error, never NaN."""
-    finite = np.isfinite(values)
-    bad = ~(finite.all(axis=1) if finite.ndim > 1 else finite)
-    if bad.any():
-        k = int(np.argmax(bad))
+def check_domain(delta: np.ndarray, limits: SegmentLimits, names: tuple[str, ...]) -> None:
+    """Steps and limits outside the ranges where no step of the arithmetic can overflow are user errors, never NaN."""
+    big = ~(np.abs(delta) <= MAX_STEP)
+    if big.any():
+        k, i = map(int, np.argwhere(big)[0])
         raise PtpError(
-            f"segment {k + 1} (waypoint {k + 1} to {k + 2}): {what} is too large for floating point; "
-            "check the waypoints' units and the robot's limits"
+            f"segment {k + 1}, joint {names[i]}: a step of {delta[k, i]:.3g} is beyond {MAX_STEP:.0e} rad, "
+            "the largest the planner computes with; check the waypoints' units"
         )
+    low, high = LIMIT_RANGE
+    for quantity, limit in zip(("velocity", "acceleration", "jerk"), limits.quantities()):
+        bad = ~((limit >= low) & (limit <= high))
+        if bad.any():
+            k, i = map(int, np.argwhere(bad)[0])
+            raise PtpError(
+                f"segment {k + 1}, joint {names[i]}: {quantity} limit {limit[k, i]:.3g} is outside "
+                f"[{low:.0e}, {high:.0e}], the range the planner computes with; check the robot's limits and units"
+            )
 
 
 def plan(
@@ -170,9 +182,9 @@ def plan(
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
     waypoints = np.asarray(waypoints, float)
     planning = limits.smallest() if method == "reference" else limits
-    with np.errstate(over="ignore", invalid="ignore"):  # reported by check_finite instead
+    with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
         delta = np.diff(waypoints, axis=0)
-    check_finite(delta, "the step between its waypoints")
+    check_domain(delta, planning, tuple(joint_names))
     size = np.abs(delta)
     moving = size.max(axis=1, initial=0.0) > 0.0
     max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
@@ -183,8 +195,6 @@ def plan(
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
     used = [lim[rows, np.maximum(max_joint, 0)] * f.min(axis=1) for lim, f in zip(planning.quantities(), factors)]
     profiles = plan_profiles(d_max, *used)
-    with np.errstate(over="ignore"):
-        check_finite(np.cumsum(profiles.duration), "the time to its end")
     starts = np.concatenate([[0.0], np.cumsum(profiles.duration)[:-1]]) if len(profiles) else np.zeros(0)
     return Trajectory(
         joint_names=tuple(joint_names),

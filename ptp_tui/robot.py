@@ -167,7 +167,7 @@ def _build(folder: Path, where: Path, sheet: dict) -> Robot:
     home = _vector(where, "home", sheet["home"], n) if "home" in sheet else None
     configs = {str(k): _config(where, str(k), v, n) for k, v in _table(where, sheet, "configs").items()}
     default = sheet.get("default_config", next(iter(configs), None))
-    if configs and default not in configs:
+    if configs and (not isinstance(default, str) or default not in configs):
         raise PtpError(f"{where}: default_config {default!r} is not one of the configs ({', '.join(configs)})")
     payload = _payload(where, sheet["payload"]) if "payload" in sheet else None
     robot = Robot(

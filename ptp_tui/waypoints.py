@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ptp_tui.errors import PtpError
+from ptp_tui.planner import MAX_STEP
 
 GENERIC = re.compile(r"^[jJ](\d+)$")
 
@@ -166,15 +167,16 @@ def _column_order(
 
 
 def _check_steps(path: Path, values: np.ndarray, lines: list[int], names: tuple[str, ...]) -> None:
-    """Finite values whose difference overflows (unbounded joints, absurd units) cannot be planned."""
+    """Steps beyond what the planner computes with (unbounded joints, absurd units) are refused here, by line."""
     with np.errstate(over="ignore", invalid="ignore"):
-        finite = np.isfinite(np.diff(values, axis=0))
-    if finite.all():
+        small = np.abs(np.diff(values, axis=0)) <= MAX_STEP
+    if small.all():
         return
-    row, col = map(int, np.argwhere(~finite)[0])
+    row, col = map(int, np.argwhere(~small)[0])
     raise PtpError(
         f"{path}: line {lines[row + 1]}, joint {names[col]}: the step from {values[row, col]:.6g} to "
-        f"{values[row + 1, col]:.6g} rad is too large to compute with; check the file's units"
+        f"{values[row + 1, col]:.6g} rad is beyond {MAX_STEP:.0e} rad, the largest the planner computes with; "
+        "check the file's units"
     )
 
 
