@@ -1,0 +1,534 @@
+"""Continuous motion: trajectories that do not stop at intermediate waypoints (the paper's Fig. 4).
+
+Every segment is a motion of 7 constant-jerk phases per joint from a start state
+(position, velocity, acceleration), which is exact plain data like a profile. Two blends:
+
+- ``through``: the motion passes exactly through every waypoint with a chosen velocity
+  and acceleration per joint (zero velocity where a joint reverses or rests, optimised
+  where it carries on). Each segment between two passing states is the time-optimal,
+  time-synchronised jerk-limited motion that ruckig computes; the passing states are
+  chosen by a deterministic local search that starts from the paper's point-to-point
+  trajectory and accepts only changes that shorten the total time, so it is never
+  slower than point-to-point.
+- ``zone``: corner rounding within a tolerance, see `ptp_tui.zone`.
+
+ruckig plans against limits shrunk by `MARGIN`; its result is then corrected (the jerks
+by a minimum-norm change) so that each segment ends exactly on its waypoint and state,
+and every candidate segment is checked against the real limits and the position limits
+in closed form before it is accepted. `ptp_tui.verify` re-checks the result by sampling.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Callable
+
+import numpy as np
+
+from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
+
+PHASES = 7
+BLENDS = ("through", "zone")
+MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
+EPS = 1e-12  # s: smallest change of time the search counts as a gain
+SNAP = 1e-13  # relative to the absolute time: closer than this to a phase boundary is on it
+GRID = 9  # candidates per line search, before refinement
+REFINE = 3  # refinement rounds around the best candidate of a line search
+SWEEPS = 12  # most passes of the search over all waypoints
+SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+
+FIXED, REVERSE, CARRY = 0, 1, 2  # how a joint passes a waypoint
+
+
+@dataclass(frozen=True)
+class Motions:
+    """Per segment and joint: a start state and 7 phases of constant jerk, starting at `start` (absolute)."""
+
+    start: np.ndarray  # (n_seg,) s
+    duration: np.ndarray  # (n_seg,) s, the same for every joint of a segment
+    p0: np.ndarray  # (n_seg, n_joints) rad
+    v0: np.ndarray  # (n_seg, n_joints) rad/s
+    a0: np.ndarray  # (n_seg, n_joints) rad/s^2
+    t: np.ndarray  # (n_seg, n_joints, 7) phase durations, s
+    j: np.ndarray  # (n_seg, n_joints, 7) jerk of each phase, rad/s^3
+
+    @cached_property
+    def phase_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Start time, position, velocity and acceleration of every phase and of the end, each (n_seg, n_joints, 8)."""
+        return integrate(self.p0, self.v0, self.a0, self.t, self.j)
+
+    @property
+    def end(self) -> np.ndarray:
+        """Absolute end time of each segment's motion."""
+        return self.start + self.duration
+
+    def at(self, k: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, ...]:
+        """q, qd, qdd, qddd of motion k[n] at local time tau[n] (or tau[n, joint]), clamped to the motion.
+
+        A time within rounding (`SNAP`) of a phase boundary counts as after it, so the jerk
+        is right-continuous even where the boundaries of two blended motions coincide.
+        """
+        k = np.asarray(k, int)
+        tau = np.asarray(tau, float)
+        tau = tau if tau.ndim == 2 else tau[:, None]
+        tau = np.clip(tau, 0.0, self.duration[k][:, None])
+        starts, p, v, a = (x[k] for x in self.phase_states)
+        snap = (SNAP * (1.0 + np.abs(self.end[k])))[:, None, None]
+        phase = (tau[..., None] >= starts[..., 1:PHASES] - snap).sum(axis=-1)
+        pick = phase[..., None]
+
+        def take(x: np.ndarray) -> np.ndarray:
+            return np.take_along_axis(x, pick, axis=-1)[..., 0]
+
+        dt = tau - take(starts)
+        jerk, acc, vel = take(self.j[k]), take(a), take(v)
+        q = take(p) + dt * (vel + dt * (acc / 2.0 + dt * jerk / 6.0))
+        return q, vel + dt * (acc + dt * jerk / 2.0), acc + dt * jerk, jerk
+
+    def take(self, index: np.ndarray) -> Motions:
+        """The motions of the given segments (start times kept)."""
+        return Motions(*(getattr(self, f)[index] for f in ("start", "duration", "p0", "v0", "a0", "t", "j")))
+
+
+def integrate(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, t: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Phase start times and states (…, m + 1) of constant-jerk phases `t`, `j` (…, m) from (p0, v0, a0)."""
+    m = t.shape[-1]
+    shape = t.shape[:-1] + (m + 1,)
+    times, p, v, a = (np.zeros(shape) for _ in range(4))
+    p[..., 0], v[..., 0], a[..., 0] = p0, v0, a0
+    for i in range(m):
+        h, jerk = t[..., i], j[..., i]
+        times[..., i + 1] = times[..., i] + h
+        p[..., i + 1] = p[..., i] + h * (v[..., i] + h * (a[..., i] / 2.0 + h * jerk / 6.0))
+        v[..., i + 1] = v[..., i] + h * (a[..., i] + h * jerk / 2.0)
+        a[..., i + 1] = a[..., i] + h * jerk
+    return times, p, v, a
+
+
+@dataclass(frozen=True)
+class Peaks:
+    """Extremes of a piecewise constant-jerk motion, per leading index: |v|, |a|, |j| and the range of q."""
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+
+    def within(self, limits: tuple[np.ndarray, ...], low: np.ndarray, high: np.ndarray) -> np.ndarray:
+        """True where every extreme is inside the (velocity, acceleration, jerk) limits and [low, high]."""
+        vel, acc, jerk = limits
+        return (
+            (self.velocity <= vel) & (self.acceleration <= acc) & (self.jerk <= jerk)
+            & (self.low >= low) & (self.high <= high)
+        )
+
+
+def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -> Peaks:
+    """Exact extremes over phases (…, m) given each phase's start state, duration and jerk.
+
+    |a| peaks at phase ends; |v| also where a crosses zero inside a phase; q also where
+    v crosses zero inside a phase (roots of a quadratic).
+    """
+    live = t > 0.0
+
+    def state(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return p + h * (v + h * (a / 2.0 + h * j / 6.0)), v + h * (a + h * j / 2.0)
+
+    q_end, v_end = state(t)
+    a_end = a + j * t
+    with np.errstate(divide="ignore", invalid="ignore"):
+        turn = np.where(j != 0.0, -a / j, -1.0)
+        disc = a * a - 2.0 * j * v
+        root = np.sqrt(np.maximum(disc, 0.0))
+        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
+    inside = live & (turn > 0.0) & (turn < t)
+    v_turn = np.where(inside, np.abs(state(np.where(inside, turn, 0.0))[1]), 0.0)
+    qs = [p, np.where(live, q_end, p)]
+    for r in roots:
+        ok = live & (disc >= 0.0) & (r > 0.0) & (r < t)
+        qs.append(np.where(ok, state(np.where(ok, r, 0.0))[0], p))
+    q_all = np.stack(qs, axis=-1)
+    return Peaks(
+        velocity=np.maximum.reduce([np.abs(v), np.where(live, np.abs(v_end), 0.0), v_turn]).max(axis=-1),
+        acceleration=np.maximum(np.abs(a), np.where(live, np.abs(a_end), 0.0)).max(axis=-1),
+        jerk=np.where(live, np.abs(j), 0.0).max(axis=-1),
+        low=q_all.min(axis=(-1, -2)),
+        high=q_all.max(axis=(-1, -2)),
+    )
+
+
+@dataclass(frozen=True)
+class ContinuousTrajectory:
+    """A trajectory that passes its intermediate waypoints in motion; exact, evaluable at any time.
+
+    In ``through`` blending the segments follow each other and reach every waypoint
+    exactly. In ``zone`` blending each segment is a rest-to-rest motion that starts before
+    the previous one ends and the motion is their sum; `waypoint_times` are then the
+    times of closest approach and `deviation` what is left to each waypoint there.
+    The protocol members (durations, start_times, segment_at) count a segment from
+    passing one waypoint to passing the next.
+    """
+
+    joint_names: tuple[str, ...]
+    waypoints: np.ndarray  # (n_points, n_joints), rad
+    limits: SegmentLimits  # the joints' limits per segment, as planned against
+    blend: str  # one of BLENDS
+    motions: Motions
+    waypoint_times: np.ndarray  # (n_points,) time each waypoint is passed (closest approach in zone blending)
+    tolerance: np.ndarray  # (n_points, n_joints) rad allowed at each waypoint (zero in through blending)
+    method: str = "continuous"
+
+    @property
+    def n_segments(self) -> int:
+        return int(self.motions.start.shape[0])
+
+    @property
+    def durations(self) -> np.ndarray:
+        return np.diff(self.waypoint_times)
+
+    @property
+    def total_time(self) -> float:
+        return float(self.waypoint_times[-1])
+
+    @property
+    def start_times(self) -> np.ndarray:
+        return self.waypoint_times[:-1]
+
+    @property
+    def displacement(self) -> np.ndarray:
+        return np.diff(self.waypoints, axis=0)
+
+    @cached_property
+    def passing(self) -> State:
+        """The state at each waypoint's passing time: velocity and acceleration it passes with."""
+        return self.evaluate(self.waypoint_times)
+
+    @property
+    def deviation(self) -> np.ndarray:
+        """Position at each waypoint's passing time minus the waypoint, (n_points, n_joints)."""
+        return self.passing.q - self.waypoints
+
+    def phase_times(self) -> np.ndarray:
+        """Absolute times of every phase boundary of every motion and every passing time, sorted, unique."""
+        starts = self.motions.phase_states[0]
+        ends = self.motions.start[:, None, None] + starts
+        return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
+
+    def segment_at(self, t: np.ndarray) -> np.ndarray:
+        """Index of the segment that owns each time (a passing time belongs to the segment it ends)."""
+        if self.n_segments == 0:
+            return np.zeros(np.shape(t), int)
+        k = np.searchsorted(self.waypoint_times[1:], t, side="left")
+        return np.minimum(k, self.n_segments - 1)
+
+    def evaluate(self, t: np.ndarray) -> State:
+        """Exact joint state at the given absolute times."""
+        t = np.atleast_1d(np.asarray(t, float))
+        if self.n_segments == 0:
+            q = np.broadcast_to(self.waypoints[0], (t.size, self.waypoints.shape[1])).copy()
+            zero = np.zeros_like(q)
+            return State(q, zero, zero.copy(), zero.copy())
+        m = self.motions
+        if self.blend == "zone":  # the latest motion started, plus the end of the one before while it lasts
+            k = np.clip(np.searchsorted(m.start, t, side="right") - 1, 0, self.n_segments - 1)
+        else:  # the segment owning t: at a waypoint, the one it ends
+            k = self.segment_at(t)
+        state = list(m.at(k, t - m.start[k]))
+        if self.blend == "zone":
+            prev = np.maximum(k - 1, 0)
+            tail = (k > 0) & (t < m.end[prev] - SNAP * (1.0 + np.abs(m.end[prev])))
+            if tail.any():
+                rows = np.nonzero(tail)[0]
+                extra = m.at(prev[rows], t[rows] - m.start[prev[rows]])
+                state[0][rows] += extra[0] - self.waypoints[k[rows]]
+                for x, e in zip(state[1:], extra[1:]):
+                    x[rows] += e
+        return State(*state)
+
+    def sample_times(self, rate: float) -> np.ndarray:
+        """Times at `rate` Hz from 0 to the end, plus every phase boundary and passing time."""
+        total = self.total_time
+        grid = np.arange(int(np.floor(total * rate + 1e-9)) + 1) / rate if rate > 0 else np.empty(0)
+        return np.unique(np.concatenate([grid[grid <= total], self.phase_times()]))
+
+
+def point_to_point_motions(traj: Trajectory) -> Motions:
+    """The paper's point-to-point trajectory as per-joint constant-jerk motions (exactly the same motion)."""
+    p = traj.profiles
+    n_j = traj.waypoints.shape[1]
+    pattern = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])
+    jerk = np.sign(p.distance)[:, None, None] * p.jerk[:, None, None] * traj.dsf[:, :, None] * pattern
+    t = np.repeat(p.phase_durations[:, None, :], n_j, axis=1)
+    zero = np.zeros_like(traj.dsf)
+    return Motions(traj.start_times, p.duration, traj.waypoints[:-1], zero, zero.copy(), t, jerk)
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One segment's exact motion: its duration and per-joint phase durations and jerks (n_joints, 7)."""
+
+    duration: float
+    t: np.ndarray
+    j: np.ndarray
+
+    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> State:
+        """The motion from (p0, v0, a0) at every phase boundary of every joint and `SAMPLES` instants between."""
+        motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, SAMPLES), motion.phase_states[0].ravel()]))
+        return State(*motion.at(np.zeros(tau.size, int), tau))
+
+
+class SegmentSolver:
+    """Time-optimal synchronised jerk-limited motions of single segments between passing states (ruckig).
+
+    `duration` is cheap and used by the search; `piece` also corrects the motion to end
+    exactly on its target and checks it against the real limits and the position limits.
+    """
+
+    def __init__(
+        self,
+        waypoints: np.ndarray,
+        limits: SegmentLimits,
+        position_limits: tuple[np.ndarray, np.ndarray],
+        accept: Callable[[State], bool] | None = None,
+    ):
+        import ruckig
+
+        self.ruckig = ruckig
+        self.waypoints = waypoints
+        self.limits = limits
+        self.low, self.high = position_limits
+        self.accept = accept
+        n_j = waypoints.shape[1]
+        self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
+        self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
+        self.planning = [x.tolist() for x in self.planning_limits]
+
+    def solve(self, k: int, v0: np.ndarray, a0: np.ndarray, v1: np.ndarray, a1: np.ndarray) -> bool:
+        """Run ruckig on segment k between the states; False where it finds no motion without braking."""
+        inp = self.inp
+        inp.current_position, inp.target_position = self.waypoints[k].tolist(), self.waypoints[k + 1].tolist()
+        inp.current_velocity, inp.current_acceleration = v0.tolist(), a0.tolist()
+        inp.target_velocity, inp.target_acceleration = v1.tolist(), a1.tolist()
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+        try:
+            result = self.otg.calculate(inp, self.out)
+        except self.ruckig.RuckigError:
+            return False
+        if result != self.ruckig.Result.Working:
+            return False
+        return all(p.brake.duration == 0.0 for p in self.out.profiles[0])
+
+    def duration(self, k: int, v0, a0, v1, a1) -> float:
+        """Synchronised duration of segment k between the states, inf where ruckig finds none."""
+        return self.out.duration if self.solve(k, v0, a0, v1, a1) else np.inf
+
+    def piece(self, k: int, v0, a0, v1, a1) -> Piece | None:
+        """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
+        if not self.solve(k, v0, a0, v1, a1):
+            return None
+        profiles = self.out.profiles[0]
+        t = np.array([p.t for p in profiles])
+        j = np.array([p.j for p in profiles])
+        start = (self.waypoints[k], np.asarray(v0, float), np.asarray(a0, float))
+        j = exact_jerks(*start, t, j, (self.waypoints[k + 1], np.asarray(v1, float), np.asarray(a1, float)))
+        if j is None:
+            return None
+        _, p, v, a = integrate(*start, t, j)
+        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, j)
+        limits = tuple(x[k] for x in self.limits.quantities())
+        if not found.within(limits, self.low, self.high).all():
+            return None
+        piece = Piece(self.out.duration, t, j)
+        if self.accept is not None and not self.accept(piece.samples(*start)):
+            return None
+        return piece
+
+
+def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
+    """Jerks changed as little as possible (relative to their size) so the phases end exactly on `target`.
+
+    With the phase durations fixed, the end position, velocity and acceleration are
+    linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
+    about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target.
+    """
+    _, p, v, a = integrate(p0, v0, a0, t, j)
+    residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
+    remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
+    m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
+    norm = np.linalg.norm(m, axis=2)
+    norm = np.where(norm > 0.0, norm, 1.0)
+    fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
+    _, p, v, a = integrate(p0, v0, a0, t, fixed)
+    miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
+    size = 1.0 + np.abs(np.stack(target, axis=1))
+    return fixed if np.all(miss <= 1e-12 * size) else None
+
+
+def passing_kinds(waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How each joint passes each waypoint (FIXED, REVERSE or CARRY) and the sign of the way it leaves."""
+    step = np.sign(np.diff(waypoints, axis=0))
+    before, after = np.zeros_like(waypoints), np.zeros_like(waypoints)
+    before[1:], after[:-1] = step, step
+    kind = np.full(waypoints.shape, FIXED)
+    kind[(before == after) & (before != 0)] = CARRY
+    kind[(before == -after) & (before != 0)] = REVERSE
+    return kind, after
+
+
+class PassingSearch:
+    """Coordinate search over the velocity and acceleration each joint passes each waypoint with.
+
+    It starts at rest at every waypoint (each segment the faster of the paper's
+    point-to-point motion and ruckig's rest-to-rest motion) and, waypoint by waypoint and
+    joint by joint, line-searches the acceleration (and, where the joint carries on, the
+    velocity), keeping a change only if the two segments it touches get shorter. A joint
+    that does not bound either segment's time is left at its calm state.
+    """
+
+    def __init__(self, solver: SegmentSolver, base: Trajectory):
+        self.solver = solver
+        self.base = base
+        self.kind, self.direction = passing_kinds(base.waypoints)
+        n_seg, n_j = base.n_segments, base.waypoints.shape[1]
+        self.v = np.zeros((n_seg + 1, n_j))
+        self.a = np.zeros((n_seg + 1, n_j))
+        # the limits a passing state must respect: those of both segments it joins
+        self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
+        self.time = base.durations.copy()
+        self.pieces: list[Piece | None] = [None] * n_seg  # None: the point-to-point motion
+        for k in range(n_seg):
+            self.time[k], self.pieces[k] = self.build(k, self.v[k], self.a[k], self.v[k + 1], self.a[k + 1])
+
+    def estimate(self, k: int, v0, a0, v1, a1) -> float:
+        """Duration of segment k between the states, as `build` makes it when every check passes."""
+        time = self.solver.duration(k, v0, a0, v1, a1)
+        if not (np.any(v0) or np.any(a0) or np.any(v1) or np.any(a1)):
+            time = min(time, float(self.base.durations[k]))
+        return time
+
+    def build(self, k: int, v0, a0, v1, a1) -> tuple[float, Piece | None]:
+        """Duration and exact motion of segment k (None: the point-to-point one); inf if no motion passes the checks."""
+        at_rest = not (np.any(v0) or np.any(a0) or np.any(v1) or np.any(a1))
+        if at_rest and not self.solver.duration(k, v0, a0, v1, a1) < self.base.durations[k] - EPS:
+            return float(self.base.durations[k]), None
+        piece = self.solver.piece(k, v0, a0, v1, a1)
+        if piece is None:
+            return (float(self.base.durations[k]) if at_rest else np.inf), None
+        return piece.duration, piece
+
+    def run(self) -> None:
+        """Sweep over every free (waypoint, joint) until a sweep changes nothing."""
+        free = [(int(k), int(i)) for k, i in np.argwhere(self.kind != FIXED)]
+        for _ in range(SWEEPS):
+            changed = False
+            for k, i in free:
+                for line in ("a", "v") if self.kind[k, i] == CARRY else ("a",):
+                    changed |= self.improve(k, i, line)
+            if not changed:
+                break
+
+    def with_state(self, k: int, i: int, v: float, a: float) -> tuple[np.ndarray, np.ndarray]:
+        """The passing velocities and accelerations at waypoint k with joint i's replaced."""
+        vk, ak = self.v[k].copy(), self.a[k].copy()
+        vk[i], ak[i] = v, a
+        return vk, ak
+
+    def trial(self, k: int, i: int, v: float, a: float) -> float:
+        """Time of the two segments around waypoint k with joint i passing it at (v, a)."""
+        vk, ak = self.with_state(k, i, v, a)
+        return self.estimate(k - 1, self.v[k - 1], self.a[k - 1], vk, ak) + self.estimate(
+            k, vk, ak, self.v[k + 1], self.a[k + 1]
+        )
+
+    def line(self, k: int, i: int, line: str) -> tuple[float, float, Callable[[float], tuple[float, float]]]:
+        """The interval of a line search and the map from its parameter to (v, a).
+
+        A passing state must let both segments keep their limits: |a| <= a_max and
+        |v| + a^2 / (2 j_max) <= v_max (the velocity it reaches when a returns to 0).
+        A reversing joint passes at rest, accelerating the way it leaves.
+        """
+        vel, acc, jerk = (c[k, i] for c in self.caps)
+        s = self.direction[k, i]
+        v, a = self.v[k, i], self.a[k, i]
+        if line == "v":
+            return 0.0, max(vel - a * a / (2.0 * jerk), 0.0), lambda x: (s * x, a)
+        reach = min(acc, float(np.sqrt(2.0 * jerk * max(vel - abs(v), 0.0))))
+        if self.kind[k, i] == REVERSE:
+            return 0.0, reach, lambda x: (v, s * x)
+        return -reach, reach, lambda x: (v, x)
+
+    def improve(self, k: int, i: int, line: str) -> bool:
+        """Line-search one coordinate (a grid, then refinement around its best point); keep a gain."""
+        low, high, point = self.line(k, i, line)
+        current = float(self.time[k - 1] + self.time[k])
+        best_time, best_x = current - EPS, None
+        tried: set[float] = set()
+
+        def consider(x: float) -> None:
+            nonlocal best_time, best_x
+            x = float(min(max(x, low), high))
+            if x not in tried:
+                tried.add(x)
+                time = self.trial(k, i, *point(x))
+                if time < best_time:
+                    best_time, best_x = time, x
+
+        for x in np.linspace(low, high, GRID):
+            consider(x)
+        step = (high - low) / (GRID - 1)
+        for _ in range(REFINE):
+            if best_x is None:
+                return False
+            step /= 3.0
+            centre = best_x
+            consider(centre - step)
+            consider(centre + step)
+        return best_x is not None and self.accept(k, i, *point(best_x), current)
+
+    def accept(self, k: int, i: int, v: float, a: float, current: float) -> bool:
+        """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
+        vk, ak = self.with_state(k, i, v, a)
+        t0, p0 = self.build(k - 1, self.v[k - 1], self.a[k - 1], vk, ak)
+        t1, p1 = self.build(k, vk, ak, self.v[k + 1], self.a[k + 1])
+        if not t0 + t1 < current - EPS:
+            return False
+        self.v[k], self.a[k] = vk, ak
+        self.time[k - 1], self.time[k] = t0, t1
+        self.pieces[k - 1], self.pieces[k] = p0, p1
+        return True
+
+    def motions(self) -> Motions:
+        """The chosen segments as exact motions, one after the other."""
+        rest = point_to_point_motions(self.base)
+        t = np.array([rest.t[k] if p is None else p.t for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
+        j = np.array([rest.j[k] if p is None else p.j for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
+        start = np.concatenate([[0.0], np.cumsum(self.time)[:-1]]) if len(self.time) else np.zeros(0)
+        return Motions(start, self.time.copy(), self.base.waypoints[:-1], self.v[:-1], self.a[:-1], t, j)
+
+
+def plan_through(
+    waypoints: np.ndarray,
+    limits: SegmentLimits,
+    joint_names: tuple[str, ...],
+    position_limits: tuple[np.ndarray, np.ndarray] | None = None,
+) -> ContinuousTrajectory:
+    """The fastest motion the search finds that passes exactly through every waypoint, at rest at both ends."""
+    waypoints = np.asarray(waypoints, float)
+    n_j = waypoints.shape[1]
+    bounds = position_limits or (np.full(n_j, -np.inf), np.full(n_j, np.inf))
+    base = plan(waypoints, limits, joint_names, "proposed")
+    search = PassingSearch(SegmentSolver(waypoints, limits, bounds), base)
+    search.run()
+    motions = search.motions()
+    return ContinuousTrajectory(
+        joint_names=tuple(joint_names),
+        waypoints=waypoints,
+        limits=limits,
+        blend="through",
+        motions=motions,
+        waypoint_times=np.concatenate([[0.0], np.cumsum(motions.duration)]),
+        tolerance=np.zeros_like(waypoints),
+    )
