@@ -252,6 +252,9 @@ def _worst(
 
     A segment without samples (nothing moves in it) reports zeros against an infinite limit.
     """
+    if not value.shape[0]:
+        zero = np.zeros((n_seg, value.shape[1]))
+        return zero, np.full_like(zero, np.inf), zero, zero
     best = _group_argmax(np.nan_to_num(use, nan=np.inf), seg, n_seg)
     found = best >= 0
     index, cols = np.maximum(best, 0), np.arange(value.shape[1])
