@@ -69,3 +69,47 @@ def trajectory_summary(traj: Trajectory, source: str) -> dict[str, Any]:
         "n_segments": traj.n_segments,
         "segments": segment_summary(traj),
     }
+
+
+def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None) -> dict[str, Any]:
+    """Every joint's limits as plain data, as `ptp limits --json` prints them.
+
+    Dynamic robots: at each configuration (default: home), the quantities of the paper's
+    Tables 2 to 5. Tabulated robots: their named configurations (no q to evaluate at).
+    """
+    from ptp_tui.errors import PtpError
+    from ptp_tui.limits import configuration_limits
+
+    head = {"robot": robot.name, "torque_margin": robot.torque_margin, "accel_time": robot.accel_time}
+    if not robot.has_dynamics:
+        if configurations:
+            raise PtpError(
+                f"robot {robot.name} has tabulated limits per named configuration ({', '.join(robot.configs)}); "
+                "--at applies to robots with a URDF"
+            )
+        tables = [
+            {"name": name, "joints": [
+                {"name": j.name, "rated_torque": j.rated_torque, "max_velocity": float(t.velocity[i]),
+                 "max_acceleration": float(t.acceleration[i]), "max_jerk": float(t.jerk[i])}
+                for i, j in enumerate(robot.joints)
+            ]}
+            for name, t in robot.configs.items()
+        ]
+        return {**head, "kind": "tabulated", "configurations": tables}
+    if not configurations:
+        if robot.home is None:
+            raise PtpError(f"robot {robot.name}: its sheet gives no home configuration; pass one with --at")
+        named = [("home", robot.home)]
+    else:
+        named = [(f"--at {k + 1}", q) for k, q in enumerate(configurations)]
+    out = []
+    for name, q in named:
+        c = configuration_limits(robot, q)
+        out.append({"name": name, "q": c.q.tolist(), "joints": [
+            {"name": j.name, "prismatic": j.prismatic, "inertia": float(c.inertia[i]), "gravity_torque": float(c.gravity[i]),
+             "rated_torque": float(c.rated[i]), "margin_torque": float(c.margin[i]),
+             "max_velocity": float(c.velocity[i]), "max_acceleration": float(c.acceleration[i]),
+             "max_acceleration_alone": float(c.alone[i]), "max_jerk": float(c.jerk[i])}
+            for i, j in enumerate(robot.joints)
+        ]})
+    return {**head, "kind": "dynamic", "configurations": out}

@@ -273,6 +273,58 @@ def robots() -> None:
 
 
 @app.command()
+def limits(
+    robot: Annotated[str, typer.Argument(help="Bundled robot name (see `ptp robots`) or a robot folder.")],
+    at: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--at",
+            help="A configuration: one comma-separated value per joint (rad, deg with --degrees; m for prismatic "
+            "joints). Repeat for more. [default: the robot's home]",
+        ),
+    ] = None,
+    degrees: Annotated[bool, typer.Option("--degrees", help="--at angles are in degrees.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the limits as JSON on stdout.")] = False,
+) -> None:
+    """Per joint at each configuration: inertia about the axis, gravity torque, rated torque, margin and the
+    max velocity, acceleration and jerk (the paper's Tables 2 to 5)."""
+    from ptp_tui.api import limits_summary
+    from ptp_tui.robot import load_robot
+
+    bot = guarded(2, lambda: load_robot(robot))
+    configurations = [guarded(2, lambda: parse_configuration(text, bot, degrees)) for text in at or []]
+    summary = guarded(2, lambda: limits_summary(bot, configurations))
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    from ptp_tui.report import format_limits
+
+    typer.echo(format_limits(summary), nl=False)
+
+
+def parse_configuration(text: str, robot: Any, degrees: bool) -> Any:
+    """One --at value as joint positions in rad (m for prismatic joints), inside the position limits."""
+    import numpy as np
+
+    cells = [c.strip() for c in text.split(",")]
+    if len(cells) != robot.n_joints:
+        raise PtpError(f"--at {text!r}: {len(cells)} values, expected {robot.n_joints} ({', '.join(robot.joint_names)})")
+    try:
+        values = np.array([float(c) for c in cells])
+    except ValueError:
+        raise PtpError(f"--at {text!r}: not a comma-separated list of numbers") from None
+    if not np.isfinite(values).all():
+        raise PtpError(f"--at {text!r}: values must be finite")
+    if degrees:
+        values = np.array([x if j.prismatic else math.radians(x) for j, x in zip(robot.joints, values)])
+    low, high = robot.position_limits
+    for j, x, lo, hi in zip(robot.joints, values, low, high):
+        if not lo <= x <= hi:
+            raise PtpError(f"--at {text!r}: joint {j.name} = {x:.6g} is outside its position limits {lo:.6g} .. {hi:.6g}")
+    return values
+
+
+@app.command()
 def tui(
     path: Annotated[
         Path | None,

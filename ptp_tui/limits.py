@@ -13,12 +13,15 @@ rest there, so the torque is B(q) q'' + g(q), eq. 16, with h the margin):
   * ``coupled``: the whole torque vector. For the segment's direction
     u = dq / |dq_m| (m the max-displacement joint), the largest path acceleration A
     with |B(q0) u A + g(q0)| <= T accelerating at the start and
-    |-B(q1) u A + g(q1)| <= T decelerating at the end, on every joint. It is given
-    to the planner as the per-joint limit A |u_i| on moving joints, so every
-    acceleration scale factor is 1 and the max joint plans exactly A (any smaller
-    acceleration the profile uses stays inside the same torque bounds, since they
-    are linear in A and hold at A = 0). Joints that do not move keep their paper
-    limit, which their zero displacement never reaches.
+    |-B(q1) u A + g(q1)| <= T decelerating at the end, on every joint. Every joint
+    of the segment gets A as its acceleration limit (and A / accel_time as its
+    jerk limit): joint i needs A |DSF_i| <= A, so every scale factor is 1 and the
+    max joint plans exactly A, and the reference method's smallest limit is A too.
+    Any smaller acceleration the profile uses stays inside the same torque bounds,
+    since they are linear in A and hold at A = 0. (A |u_i| per joint would also
+    plan A, but vanishes for joints that barely move and makes the reference
+    method plan on the least-moving joint's share.) A segment that moves nothing
+    keeps its paper limits.
 - jerk (IV.C): acceleration / the time to reach constant acceleration.
 
 B includes the reflected motor inertia (the model's armature). Coriolis, centrifugal
@@ -90,14 +93,12 @@ def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLi
     usable = usable_torque(robot)
     start = coupled_acceleration(usable, gravity[:-1], np.einsum("kij,kj->ki", inertia[:-1], u))
     end = coupled_acceleration(usable, gravity[1:], -np.einsum("kij,kj->ki", inertia[1:], u))
-    path = np.minimum(start, end)[:, None]
+    path = np.where(size > 0, np.minimum(start, end)[:, None], 0.0)
     if not np.isfinite(path).all():
         k = int(np.argmin(np.isfinite(path[:, 0])))
         raise PtpError(f"robot {robot.name}: segment {k + 1} moves no inertia, so no acceleration limit follows from it")
-    moving = u != 0
-    acceleration = np.where(moving, path * np.abs(u), paper)
-    jerk = np.where(moving, (path / robot.accel_time) * np.abs(u), paper / robot.accel_time)
-    return SegmentLimits(velocity, acceleration, jerk)
+    acceleration = np.where(size > 0, path, paper)
+    return SegmentLimits(velocity, acceleration, acceleration / robot.accel_time)
 
 
 def velocity_limits(robot: Robot) -> np.ndarray:
@@ -161,7 +162,7 @@ def paper_acceleration(robot: Robot, q: np.ndarray, gravity: np.ndarray, inertia
 def coupled_acceleration(usable: np.ndarray, gravity: np.ndarray, demand: np.ndarray) -> np.ndarray:
     """Largest A >= 0 with |demand A + gravity| <= usable on every joint, per row (..., n) -> (...)."""
     size = np.abs(demand)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         bound = np.where(size > 0, (usable - np.sign(demand) * gravity) / size, np.inf)
     return bound.min(axis=-1)
 

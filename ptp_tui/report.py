@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 
@@ -58,3 +59,55 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
         lines.append(row(str(seg["segment"] + 1), seg["times"]))
     lines.append(row("total", table["total"]))
     return "\n".join(lines) + "\n"
+
+
+def format_limits(summary: dict[str, Any]) -> str:
+    """`ptp limits`: a table per configuration of every joint's limit quantities (the paper's Tables 2 to 5)."""
+    lines = [
+        f"{summary['robot']}: torque margin {summary['torque_margin']:.0%} of rated torque, "
+        f"{summary['accel_time']:g} s to reach constant acceleration"
+    ]
+    for conf in summary["configurations"]:
+        joints = conf["joints"]
+        w = max(5, *(len(j["name"]) for j in joints))
+        lines.append("")
+        if summary["kind"] == "tabulated":
+            lines.append(f"configuration {conf['name']} (tabulated)")
+            lines.append(f"{'joint':<{w}} {'rated N m':>10} {'v rad/s':>9} {'a rad/s2':>10} {'j rad/s3':>11}")
+            for j in joints:
+                rated = "-" if j["rated_torque"] is None else f"{j['rated_torque']:.2f}"
+                lines.append(
+                    f"{j['name']:<{w}} {rated:>10} {j['max_velocity']:>9.4f} {j['max_acceleration']:>10.4f} "
+                    f"{j['max_jerk']:>11.3f}"
+                )
+            continue
+        rad = ", ".join(f"{x:.6g}" for x in conf["q"])
+        deg = ", ".join(f"{x:.6g}" if j["prismatic"] else f"{math.degrees(x):.4g}" for j, x in zip(joints, conf["q"]))
+        lines.append(f"{conf['name']}: q = ({rad}) rad = ({deg}) deg")
+        lines.append(
+            f"{'joint':<{w}} {'B_ii kg m2':>11} {'g(q) N m':>10} {'rated N m':>10} {'margin N m':>11} "
+            f"{'v rad/s':>8} {'a rad/s2':>10} {'a alone':>10} {'j rad/s3':>11}"
+        )
+        for j in joints:
+            lines.append(
+                f"{j['name']:<{w}} {_fixed(j['inertia'], 11, 5)} {_fixed(j['gravity_torque'], 10, 4)} "
+                f"{_fixed(j['rated_torque'], 10, 3)} {_fixed(j['margin_torque'], 11, 3)} "
+                f"{_fixed(j['max_velocity'], 8, 4)} {_fixed(j['max_acceleration'], 10, 4)} "
+                f"{_fixed(j['max_acceleration_alone'], 10, 4)} {_fixed(j['max_jerk'], 11, 3)}"
+            )
+        prismatic = [j["name"] for j in joints if j["prismatic"]]
+        if prismatic:
+            lines.append(f"prismatic ({', '.join(prismatic)}): q in m, then kg, N, m/s, m/s2, m/s3")
+    if summary["kind"] == "dynamic":
+        lines += [
+            "",
+            "a: eq. 17 per joint, (rated - margin - |g|) / B_ii (--accel paper); j = a / accel time.",
+            "a alone: the joint accelerating alone from rest, either way, with every joint's torque",
+            "within rated - margin (what --accel coupled allows for a single-joint move).",
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def _fixed(x: float, width: int, digits: int) -> str:
+    """x right-aligned with `digits` decimals, without a minus sign on a value that rounds to zero."""
+    return f"{round(x, digits) + 0.0:>{width}.{digits}f}"

@@ -105,7 +105,7 @@ def joint_kinds(model: pin.Model, path: Path) -> list[bool]:
 
 
 def _urdf_kind(short: str) -> str:
-    if "RUB" in short:
+    if "RUB" in short or "Unbounded" in short:
         return "continuous (give it type revolute with limits)"
     if "FreeFlyer" in short:
         return "floating"
