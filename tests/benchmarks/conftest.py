@@ -1,0 +1,3 @@
+"""The benchmarks are plain scripts run by hand (see README.md here): pytest never collects them."""
+
+collect_ignore_glob = ["*.py"]
