@@ -35,10 +35,15 @@ def guarded(code: int, action: Callable[[], Any]) -> Any:
     """Run `action`; a PtpError becomes one red line and exit `code` (a traceback only with --debug)."""
     try:
         return action()
-    except PtpError as exc:
+    except (PtpError, OSError) as exc:
         if state["debug"]:
             raise
-        fail(str(exc), code)
+        fail(str(exc) if isinstance(exc, PtpError) else os_message(exc), code)
+
+
+def os_message(exc: OSError) -> str:
+    """A file-system error (unreadable, name too long, disk full) as one line naming the file."""
+    return f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc.strerror or exc)
 
 
 @app.callback()
@@ -133,19 +138,24 @@ def write_plan(
     trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None
 ) -> None:
     """Write the segments (with the `run` parameters), at a positive rate the samples, and the verification
-    `reports` of every trajectory (without reports, a verify.parquet left from an earlier run is removed)."""
+    `reports` of every trajectory (a samples or verify.parquet of an earlier run that this one lacks is removed)."""
     import polars as pl
 
     from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_atomic
 
+    if out.exists() and not out.is_dir():
+        raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
+    frames = {  # all built before any is written, so an error here writes nothing
+        "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
+        "samples.parquet": pl.concat([samples_frame(t, rate, source) for t in trajs]) if rate > 0 else None,
+        "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
+    }
     try:
-        write_atomic(pl.concat([segments_frame(t, source, run) for t in trajs]), out / "segments.parquet")
-        if rate > 0:
-            write_atomic(pl.concat([samples_frame(t, rate, source) for t in trajs]), out / "samples.parquet")
-        if reports:
-            write_atomic(pl.concat([verify_frame(r, source, run) for r in reports]), out / "verify.parquet")
-        else:
-            (out / "verify.parquet").unlink(missing_ok=True)
+        for name, frame in frames.items():
+            if frame is None:
+                (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+            else:
+                write_atomic(frame, out / name)
     except OSError as exc:
         raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
 
@@ -375,3 +385,9 @@ def main() -> None:
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)
+    except Exception as exc:  # a bug, not a user error: one line, the traceback only with --debug
+        if state["debug"]:
+            raise
+        message = f"error: internal error ({type(exc).__name__}: {exc}); rerun with --debug and report it"
+        typer.secho(message, fg=typer.colors.RED, err=True)
+        sys.exit(1)

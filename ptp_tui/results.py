@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
 from ptp_tui.robot import Robot
@@ -46,8 +47,19 @@ PROFILE_COLUMNS = {
 }
 
 
+# The most rows (times x joints) one samples table may hold, about 1.2 GB in memory: a rate or a motion
+# beyond it is a mistake to report, not a reason to run out of memory.
+MAX_SAMPLE_ROWS = 10_000_000
+
+
 def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
     """Long-format samples at `rate` Hz plus every phase boundary and waypoint time."""
+    rows = (traj.total_time * rate + 1) * len(traj.joint_names)
+    if rows > MAX_SAMPLE_ROWS:
+        raise PtpError(
+            f"{source}: {traj.total_time:.6g} s sampled at {rate:g} Hz is {rows:.3g} rows, more than {MAX_SAMPLE_ROWS:.0e}; "
+            "lower the sample rate, or use 0 (segments.parquet holds the exact trajectory)"
+        )
     t = traj.sample_times(rate)
     state = traj.evaluate(t)
     n_t, n_j = state.q.shape
