@@ -4,11 +4,13 @@ A failing segment is re-planned (through `planner.plan`) with its velocity,
 acceleration and jerk limits scaled by f, f^2 and f^3. That is a pure time scaling
 of the same motion: the path in joint space is unchanged and runs 1/f times slower,
 so inertial, Coriolis and centrifugal torques shrink by f^2, viscous friction by f,
-and gravity stays. Every segment starts and ends at rest, so segments are
-independent and each failing one gets its own f, found by bisection (all failing
-segments at once) to a relative `precision`, then confirmed by verifying the whole
-result. A segment that still fails as f approaches 0 needs more than rated torque
-to hold its path against gravity and friction, and is reported as an error.
+and gravity stays. Scaling only acceleration and jerk (f^2, f^3, velocity kept) is
+tried as well, and the faster of the two that passes is kept. Every segment starts
+and ends at rest, so segments are independent and each failing one gets its own f,
+found by bisection (all failing segments at once) to a relative `precision`, then
+confirmed by verifying the whole result. A segment that still fails as f
+approaches 0 needs more than rated torque to hold its path against gravity and
+friction, and is reported as an error.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from ptp_tui.robot import Robot
 from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
 
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
-SMALLEST = 1e-3  # below this time scale (1000 times slower) a segment is declared impossible
+SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
 
 
@@ -63,16 +65,16 @@ def torque_safe(
     if traj.method not in METHODS:
         raise PtpError(f"--torque-safe re-plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
     rated = np.array([j.rated_torque for j in robot.joints])
-    failing = torque_use(robot, traj, rated, rate) > 1.0 + TOLERANCE
+    failing = torque_use(robot, traj, rated, (RATE, rate)) > 1.0 + TOLERANCE
     if not failing.any():
         return TorqueSafePlan(traj, np.ones((traj.n_segments, 3)), traj.total_time)
-    options = [_search(robot, traj, limits, failing, keep, rated, rate, precision) for keep in (False, True)]
+    options = [_search(robot, traj, limits, failing, keep, rated, precision) for keep in (False, True)]
     durations = np.stack([_durations(traj, limits, f) for f in options])
-    _check_possible(robot, traj, limits, failing & np.isinf(durations).all(axis=0), rated, rate)
+    _check_possible(robot, traj, limits, failing & np.isinf(durations).all(axis=0), rated)
     factors = np.where(failing[:, None], np.where((durations[1] < durations[0])[:, None], options[1], options[0]), 1.0)
     for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
         result = _replan(traj, limits, factors)
-        still = torque_use(robot, result, rated, rate) > 1.0 + TOLERANCE
+        still = torque_use(robot, result, rated, (RATE, rate)) > 1.0 + TOLERANCE
         if not still.any():
             return TorqueSafePlan(result, factors, traj.total_time)
         factors = np.where(still[:, None], factors * (1.0 - precision) ** np.array([1.0, 2.0, 3.0]), factors)
@@ -100,17 +102,19 @@ def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
 
 def _search(
     robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, keep_velocity: bool,
-    rated: np.ndarray, rate: float, precision: float,
+    rated: np.ndarray, precision: float,
 ) -> np.ndarray:
     """Bisection on f for every failing segment at once; the (n_segments, 3) factors of the largest passing f.
 
-    A segment for which no f down to SMALLEST passes gets factors of zero.
+    It samples only inside and around the phases (no rate grid), which scale with f, so
+    a segment 100 times slower costs no more to check. A segment for which no f down
+    to SMALLEST passes gets factors of zero.
     """
     low, high = np.zeros(traj.n_segments), np.ones(traj.n_segments)
     while (active := failing & (high - low > precision * high) & (high > SMALLEST)).any():
         middle = 0.5 * (low + high)
         candidate = _replan(traj, limits, _factors(np.where(active, middle, 1.0), keep_velocity))
-        passes = torque_use(robot, candidate, rated, rate, np.flatnonzero(active)) <= 1.0 + TOLERANCE
+        passes = torque_use(robot, candidate, rated, (), np.flatnonzero(active)) <= 1.0 + TOLERANCE
         low = np.where(active & passes, middle, low)
         high = np.where(active & ~passes, middle, high)
     return _factors(np.where(failing, low, 1.0), keep_velocity)
@@ -123,13 +127,15 @@ def _factors(f: np.ndarray, keep_velocity: bool) -> np.ndarray:
 
 
 def torque_use(
-    robot: Robot, traj: Trajectory, rated: np.ndarray, rate: float = RATE, segments: np.ndarray | None = None
+    robot: Robot, traj: Trajectory, rated: np.ndarray, rates: tuple[float, ...] = (RATE,),
+    segments: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Per segment, the largest |torque| / rated torque of any joint at any verification sample, (n_segments,).
+    """Per segment, the largest |torque| / rated torque of any joint at the verification samples, (n_segments,).
 
-    With `segments`, only their samples are computed (the others report 0).
+    `rates` are the sample grids besides the per-phase samples (none: the search's quick estimate);
+    with `segments`, only their samples are computed (the others report 0).
     """
-    t = check_times(traj, rate)
+    t = check_times(traj, rates)
     seg = traj.segment_at(t)
     if segments is not None:
         keep = np.isin(seg, segments)
@@ -153,14 +159,14 @@ def _replan(traj: Trajectory, limits: SegmentLimits, factors: np.ndarray) -> Tra
 
 
 def _check_possible(
-    robot: Robot, traj: Trajectory, limits: SegmentLimits, hopeless: np.ndarray, rated: np.ndarray, rate: float
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, hopeless: np.ndarray, rated: np.ndarray
 ) -> None:
     """Raise for the first segment that exceeds rated torque even when slowed to a crawl."""
     if not hopeless.any():
         return
     k = int(np.flatnonzero(hopeless)[0])
     crawl = _replan(traj, limits, np.where(hopeless[:, None], _factors(np.full(traj.n_segments, SMALLEST), False), 1.0))
-    t = check_times(crawl, rate)
+    t = check_times(crawl, ())
     t = t[crawl.segment_at(t) == k]
     use = np.abs(joint_torques(robot, crawl.evaluate(t))) / rated
     i, j = np.unravel_index(np.argmax(use), use.shape)

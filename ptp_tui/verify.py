@@ -133,12 +133,12 @@ def verify(
 ) -> VerifyReport:
     """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones).
 
-    Samples are `check_times(traj, rate)` plus any given `times`. Torque is checked
+    Samples are `check_times` at RATE and `rate` plus any given `times`. Torque is checked
     only where the robot has a dynamic model and rated torques.
     """
     n_seg = max(traj.n_segments, 1)
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
-    t = check_times(traj, rate, times=times)
+    t = check_times(traj, (RATE, rate), times=times)
     state = traj.evaluate(t)
     seg = traj.segment_at(t)
     checks: dict[str, tuple[np.ndarray, ...]] = {
@@ -186,16 +186,16 @@ def report_summary(report: VerifyReport) -> dict[str, Any]:
 
 
 def check_times(
-    traj: Any, rate: float = RATE, per_phase: int = PER_PHASE, times: np.ndarray | None = None
+    traj: Any, rates: tuple[float, ...] = (RATE,), per_phase: int = PER_PHASE, times: np.ndarray | None = None
 ) -> np.ndarray:
-    """Sample times: grids at RATE and at `rate` (the written samples'), `per_phase` points inside every
-    phase, both sides of every phase boundary, and any given `times` within the motion."""
+    """Sample times: the grid of each positive rate in `rates` (Hz), `per_phase` points inside every phase,
+    both sides of every phase boundary, and any given `times` within the motion."""
     bounds = traj.phase_times()
     fractions = np.arange(1, per_phase) / per_phase
     inside = (bounds[:-1, None] + np.diff(bounds)[:, None] * fractions).ravel()
     edges = np.concatenate([bounds - EDGE, bounds + EDGE])
     edges = edges[(edges > 0.0) & (edges < traj.total_time)]
-    grids = [traj.sample_times(r) for r in {RATE, rate} if r > 0]
+    grids = [traj.sample_times(r) for r in set(rates) if r > 0]
     given = np.empty(0) if times is None else np.clip(np.asarray(times, float), 0.0, traj.total_time)
     return np.unique(np.concatenate([*grids, inside, edges, given]))
 
