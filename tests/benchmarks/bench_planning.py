@@ -45,7 +45,7 @@ def main() -> None:
     n_total = args.segments
     waypoints, limits = random_path(rng, n_total), random_limits(rng, n_total)
 
-    inputs = ruckig_inputs(waypoints, limits)
+    inputs = ruckig_inputs(waypoints[:-1], waypoints[1:], limits)
     ruckig_seconds = best_time(lambda: ruckig_durations(inputs), 3)
     ruckig = n_total / ruckig_seconds
     rows = []

@@ -92,15 +92,14 @@ def report(name: str, title: str, rows: list[dict[str, Any]], columns: dict[str,
     print(f"\nwritten {out}")
 
 
-def ruckig_inputs(waypoints: np.ndarray, limits: SegmentLimits, synchronization: str = "Time") -> list:
-    """One ruckig rest-to-rest input per segment of `waypoints`, under that segment's limits."""
+def ruckig_inputs(start: np.ndarray, target: np.ndarray, limits: SegmentLimits, synchronization: str = "Time") -> list:
+    """One ruckig rest-to-rest input per row of `start` and `target` (n, n_joints), under that row's limits."""
     from ruckig import InputParameter, Synchronization
 
-    n_joints = waypoints.shape[1]
     inputs = []
-    for k, (v, a, j) in enumerate(zip(*limits.quantities())):
-        inp = InputParameter(n_joints)
-        inp.current_position, inp.target_position = waypoints[k].tolist(), waypoints[k + 1].tolist()
+    for q0, q1, v, a, j in zip(start, target, *limits.quantities()):
+        inp = InputParameter(len(q0))
+        inp.current_position, inp.target_position = q0.tolist(), q1.tolist()
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = v.tolist(), a.tolist(), j.tolist()
         inp.synchronization = getattr(Synchronization, synchronization)
         inputs.append(inp)
