@@ -289,7 +289,9 @@ def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.n
 
     Each side is extrapolated to the boundary from EDGE away with its own derivatives
     (exact for the piecewise-cubic motion of a jerk-limited profile), so a continuous
-    motion shows only rounding; the jump is checked against `tolerance` * (1 + |x|).
+    motion shows only rounding; the jump is checked against `tolerance` * (1 + |x|), plus
+    what the rounding of the sample times themselves (a few ulp of t) makes of the next
+    derivative: a 7e5 rad/s^3 jerk at t = 16 s moves qdd by 5e-9 rad/s^2 per 2 ulp.
     """
     bounds = traj.phase_times()
     bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
@@ -298,7 +300,9 @@ def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.n
     out = {}
     for order, name in enumerate(CONTINUITY):
         jump = _extrapolate(right, order, -EDGE) - _extrapolate(left, order, EDGE)
-        allowed = tolerance * (1.0 + np.abs(_extrapolate(left, order, EDGE)))
+        slope = np.maximum(np.abs((left.qd, left.qdd, left.qddd)[order]), np.abs((right.qd, right.qdd, right.qddd)[order]))
+        timing = 8.0 * np.finfo(float).eps * (1.0 + np.abs(bounds))[:, None] * slope
+        allowed = tolerance * (1.0 + np.abs(_extrapolate(left, order, EDGE))) + timing
         out[name] = _worst(jump, allowed, np.abs(jump) / allowed, bounds, seg, n_seg)
     return out
 
@@ -310,8 +314,13 @@ def _extrapolate(state: State, order: int, h: float) -> np.ndarray:
 
 
 def _waypoints(traj: Any, tolerance: float, n_seg: int) -> tuple[np.ndarray, ...]:
-    """Distance from the motion to every waypoint at its time; waypoint i belongs to the segment it ends."""
+    """Distance from the motion to every waypoint at its time; waypoint i belongs to the segment it ends.
+
+    A trajectory that rounds its corners (continuous zone blending) declares in its
+    `tolerance` (n_points, n_joints) how far from each waypoint it may pass; that is added.
+    """
     times = traj.waypoint_times
     miss = traj.evaluate(times).q - traj.waypoints
     owner = np.maximum(np.arange(times.size) - 1, 0)
-    return _worst(miss, np.full_like(miss, tolerance), np.abs(miss) / tolerance, times, owner, n_seg)
+    allowed = np.full_like(miss, tolerance) + getattr(traj, "tolerance", 0.0)
+    return _worst(miss, allowed, np.abs(miss) / allowed, times, owner, n_seg)
