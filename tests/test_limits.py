@@ -81,6 +81,23 @@ def test_gravity_is_rnea_at_rest_and_inertia_is_crba(name, data):
     np.testing.assert_array_equal(gravity_torque(robot, qs[0]), gravity[0])  # one configuration in, one out
 
 
+def test_puma560_matches_the_robotics_toolbox_published_values():
+    # petercorke/robotics-toolbox-python tests/test_DHRobot.py, test_gravload and test_inertia, at the
+    # toolbox's nominal pose qn = (0, pi/4, pi, 0, pi/4, 0); its inertia includes Jm G^2, as ours does.
+    robot = LOADED["puma560"]
+    qn = np.array([0, math.pi / 4, math.pi, 0, math.pi / 4, 0])
+    np.testing.assert_allclose(gravity_torque(robot, qn), [0, 31.6399, 6.0351, 0, 0.0283, 0], atol=5e-5)
+    toolbox = [
+        [3.6594, -0.4044, 0.1006, -0.0025, 0.0000, -0.0000],
+        [-0.4044, 4.4137, 0.3509, 0.0000, 0.0024, 0.0000],
+        [0.1006, 0.3509, 0.9378, 0.0000, 0.0015, 0.0000],
+        [-0.0025, 0.0000, 0.0000, 0.1925, 0.0000, 0.0000],
+        [0.0000, 0.0024, 0.0015, 0.0000, 0.1713, 0.0000],
+        [-0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.1941],
+    ]
+    np.testing.assert_allclose(inertia_matrix(robot, qn), toolbox, atol=5e-5)
+
+
 def test_inertia_includes_the_reflected_motor_inertia():
     robot = LOADED["puma560"]
     bare = robot.model.copy()

@@ -87,3 +87,26 @@ def test_broken_folder_on_the_command_line_is_one_red_line(tmp_path, folder):
     assert run.stdout == ""
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and BROKEN[folder][-1] in lines[0]
+
+
+def test_readme_table6_times_on_the_real_robots():
+    from conftest import ROOT, TABLE6
+    from ptp_tui.api import plan_robot
+    from ptp_tui.waypoints import read_waypoints
+
+    text = (ROOT / "README.md").read_text()
+    start = text.index("**The paper's Table 6 on real robots.**")
+    section = text[start : text.index("\n## ", start)]
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
+        if line.startswith("| ") and cells[0] not in ("segment", "---:"):
+            rows[cells[0]] = [float(c) for c in cells[1:]]
+    columns = [("ur5e", "paper"), ("ur5e", "coupled"), ("puma560", "paper"), ("puma560", "coupled")]
+    for c, (name, accel) in enumerate(columns):
+        robot = load_robot(name)
+        wp = read_waypoints(TABLE6, robot.joint_names, robot.position_limits)  # inside the arm's limits
+        proposed, reference = (plan_robot(robot, wp.positions, m, accel=accel) for m in ("proposed", "reference"))
+        times = [*proposed.durations, proposed.total_time]
+        assert [rows[k][c] for k in [*map(str, range(1, 9)), "total"]] == [round(t, 4) for t in times]
+        assert rows["reference total"][c] == round(reference.total_time, 4)
