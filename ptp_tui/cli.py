@@ -290,7 +290,7 @@ def limits(
         typer.Option(
             "--at",
             help="A configuration: one comma-separated value per joint (rad, deg with --degrees; m for prismatic "
-            "joints). Repeat for more. [default: the robot's home]",
+            "joints). Repeat for more; without it, the robot's home.",
         ),
     ] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="--at angles are in degrees.")] = False,
