@@ -6,11 +6,12 @@ so `ptp --help` and `ptp plan` start fast.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
 from pathlib import Path
-from typing import Annotated, Any, Callable, NoReturn
+from typing import Annotated, Any, Callable, Iterator, NoReturn
 
 import typer
 
@@ -290,7 +291,7 @@ def limits(
         typer.Option(
             "--at",
             help="A configuration: one comma-separated value per joint (rad, deg with --degrees; m for prismatic "
-            "joints). Repeat for more; without it, the robot's home.",
+            "joints). Repeat for more. [default: the robot's home]",
         ),
     ] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="--at angles are in degrees.")] = False,
@@ -377,6 +378,94 @@ def tui(
     from ptp_tui.tui.app import PtpApp
 
     PtpApp(session).run()
+
+@app.command()
+def batch(
+    targets: Annotated[list[str], typer.Argument(help="A job file (JOB.toml), or waypoint files and globs with --robot.")],
+    robot: Annotated[str | None, typer.Option("--robot", "-r", help="Robot of waypoint files given directly.")] = None,
+    config: ConfigOpt = None,
+    method: MethodOpt = None,
+    accel: Annotated[str | None, typer.Option("--accel", help="paper or coupled. [default: paper]")] = None,
+    rate: Annotated[float | None, typer.Option("--rate", help="Samples per second (0: none). [default: 0]")] = None,
+    degrees: Annotated[bool, typer.Option("--degrees", help="The files' angles are in degrees.")] = False,
+    verify: Annotated[
+        bool | None, typer.Option("--verify/--no-verify", help="Check every limit and joint torque. [default: verify]")
+    ] = None,
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Output folder. [default: out/batch]")] = None,
+    workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
+    force: Annotated[bool, typer.Option("--force", help="Replan inputs even if unchanged since their last success.")] = False,
+    fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first input that fails.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")] = False,
+) -> None:
+    """Plan many waypoint files into one parquet dataset; exit 0 all ok, 1 some failed, 2 nothing run."""
+    from ptp_tui.jobs import prepare, run_batch, stamp, summary_json, summary_text
+
+    if workers < 1:
+        fail(f"--workers must be at least 1 (got {workers})", 2)
+    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, rate, degrees, verify, out))
+    ready = guarded(2, lambda: prepare(job))
+    typer.echo(
+        f"{stamp()} job {job.name}: {len(ready.inputs)} inputs, {', '.join(job.methods)}, "
+        f"{workers} worker(s) -> {job.output}",
+        err=True,
+    )
+    with batch_progress(len(ready.inputs)) as report:
+        result = guarded(2, lambda: run_batch(ready, workers, force, fail_fast, report))
+    typer.echo(json.dumps(summary_json(result), indent=2) if as_json else summary_text(result), nl=as_json)
+    raise typer.Exit(result.exit_code)
+
+
+def batch_job(
+    targets: list[str], robot: str | None, config: str | None, method: list[str] | None,
+    accel: str | None, rate: float | None, degrees: bool, verify: bool | None, out: Path | None,
+) -> Any:
+    """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags."""
+    from ptp_tui.jobs import direct_job, read_job
+
+    jobs = [t for t in targets if t.endswith(".toml")]
+    if jobs and len(targets) > 1:
+        raise PtpError(f"ptp batch: give one job file alone (got {', '.join(targets)})")
+    if jobs:
+        flags = {
+            "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--rate": rate,
+            "--verify/--no-verify": verify, "--out": out,
+        }
+        given = [flag for flag, value in {**flags, "--degrees": degrees or None}.items() if value is not None]
+        if given:
+            raise PtpError(f"{jobs[0]}: {', '.join(given)} apply to waypoint files given directly; the job file sets them")
+        return read_job(jobs[0])
+    if robot is None:
+        raise PtpError("ptp batch: waypoint files need --robot (or give a job file, JOB.toml)")
+    return direct_job(
+        targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
+        verify is not False,
+    )
+
+
+@contextlib.contextmanager
+def batch_progress(total: int) -> Iterator[Callable[[Any], None]]:
+    """Report each finished input as a log line on stderr, under a progress bar when stderr is a terminal."""
+    from ptp_tui.jobs import log_line
+
+    if not sys.stderr.isatty():
+        yield lambda outcome: print(log_line(outcome), file=sys.stderr, flush=True)
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    columns = (TextColumn("planning"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[failed]} failed"))
+    with Progress(*columns, TimeRemainingColumn(), console=Console(stderr=True)) as bar:
+        task = bar.add_task("planning", total=total, failed=0)
+        failed = 0
+
+        def report(outcome: Any) -> None:
+            nonlocal failed
+            failed += outcome.status == "error"
+            bar.console.print(log_line(outcome), markup=False, highlight=False, style="red" if outcome.status == "error" else None)
+            bar.update(task, advance=1, failed=failed)
+
+        yield report
+
 
 def main() -> None:
     """Console entry point."""

@@ -154,13 +154,13 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory:
     )
 
 
-def write_atomic(frame: pl.DataFrame, path: Path) -> None:
-    """Write parquet under a temporary name in the same folder, fsync, then rename into place."""
+def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | None = None) -> None:
+    """Write parquet (with optional key-value `metadata`) under a temporary name in the same folder, fsync, rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        frame.write_parquet(tmp)
+        frame.write_parquet(tmp, metadata=metadata)
         with open(tmp, "rb") as handle:
             os.fsync(handle.fileno())
         os.replace(tmp, path)
@@ -197,3 +197,18 @@ def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) ->
     }
     data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
     return pl.DataFrame(data, schema=VERIFY_SCHEMA)
+
+
+# Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
+RUNS_SCHEMA = {
+    "source": pl.String, "method": pl.String, "status": pl.String, "error": pl.String, "verified": pl.Boolean,
+    "content_hash": pl.String, "n_segments": pl.Int32, "total_time": pl.Float64,
+    "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
+    "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
+    "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
+}
+
+
+def runs_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
+    """The runs table from one dict per input and method (keys it lacks are null, others are ignored)."""
+    return pl.DataFrame([{col: row.get(col) for col in RUNS_SCHEMA} for row in rows], schema=RUNS_SCHEMA)

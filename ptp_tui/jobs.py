@@ -1,0 +1,549 @@
+"""Batch jobs: many waypoint files planned into one parquet dataset, safe to run unattended.
+
+A job (a TOML file, or waypoint files named on the command line) plans every input with
+every method and writes a flat output folder, each table under its own prefix so that one
+glob reads it (`segments*.parquet`, also the name `ptp plan --out` writes):
+
+    segments-<part>.parquet   one per input: the segments of every method (results.SEGMENT_SCHEMA)
+    samples-<part>.parquet    one per input at the job's rate (none at rate 0)
+    verify-<part>.parquet     one per input when the job verifies (results.VERIFY_SCHEMA)
+    runs.parquet              one row per input and method of the latest run (results.RUNS_SCHEMA)
+    .lock                     held with flock while a run is going
+
+Every file appears atomically. An input's segments part is written last and carries, in
+its parquet metadata, the content hash it was planned from: it is the mark that the input
+is done, so a run killed at any moment loses at most the inputs it was working on.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import glob
+import hashlib
+import json
+import math
+import os
+import re
+import time
+import tomllib
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any
+
+from ptp_tui.errors import PtpError
+
+REQUIRED_KEYS = ("name", "robot", "inputs", "output")
+JOB_KEYS = {*REQUIRED_KEYS, "config", "methods", "accel", "rate", "verify", "degrees"}
+# Per-input tables, in the order they are written: segments last, as the mark of a finished input.
+TABLES = ("samples", "verify", "segments")
+HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
+RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: its runs rows, as JSON
+LOCK = ".lock"
+
+
+def available_methods() -> tuple[str, ...]:
+    """Every planning method a job may name: the one place where methods are looked up."""
+    from ptp_tui.planner import METHODS
+
+    return tuple(METHODS)
+
+
+@dataclass(frozen=True)
+class Job:
+    """A validated job: what to plan, how, and where the dataset goes (paths already resolved)."""
+
+    name: str
+    robot: str
+    inputs: tuple[str, ...]  # globs (or plain paths) relative to `folder`
+    folder: Path
+    output: Path
+    config: str | None = None
+    methods: tuple[str, ...] = ("proposed",)
+    accel: str = "paper"
+    rate: float = 0.0
+    verify: bool = True
+    degrees: bool = False
+
+
+def read_job(path: str | Path) -> Job:
+    """Read and check a job file; globs, robot folders and the output are relative to its folder."""
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise PtpError(f"{path}: no such job file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise PtpError(f"{path}: not valid TOML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise PtpError(f"{path}: cannot read: {exc}") from None
+    unknown = sorted(set(raw) - JOB_KEYS)
+    if unknown:
+        raise PtpError(f"{path}: unknown key(s) {', '.join(unknown)} (known: {', '.join(sorted(JOB_KEYS))})")
+    missing = [k for k in REQUIRED_KEYS if k not in raw]
+    if missing:
+        raise PtpError(f"{path}: missing key(s) {', '.join(missing)}")
+    folder = path.resolve().parent
+    robot = _text(path, "robot", raw["robot"])
+    if (folder / robot / "robot.toml").is_file():
+        robot = str(folder / robot)
+    return check_job(
+        path,
+        name=_text(path, "name", raw["name"]),
+        robot=robot,
+        inputs=_texts(path, "inputs", raw["inputs"]),
+        folder=folder,
+        output=(folder / _text(path, "output", raw["output"])).resolve(),
+        config=_text(path, "config", raw["config"]) if "config" in raw else None,
+        methods=_texts(path, "methods", raw.get("methods", ["proposed"])),
+        accel=_text(path, "accel", raw.get("accel", "paper")),
+        rate=_rate(path, raw.get("rate", 0.0)),
+        verify=_flag(path, "verify", raw.get("verify", True)),
+        degrees=_flag(path, "degrees", raw.get("degrees", False)),
+    )
+
+
+def check_job(where: str | Path, **values: Any) -> Job:
+    """A Job from already typed values, checking the choices that do not depend on the robot."""
+    from ptp_tui.limits import ACCEL_MODES
+
+    job = Job(**{**values, "methods": tuple(dict.fromkeys(values.get("methods") or ("proposed",)))})
+    known = available_methods()
+    for m in job.methods:
+        if m not in known:
+            raise PtpError(f"{where}: method {m!r} is unknown; expected one of {', '.join(known)}")
+    if job.accel not in ACCEL_MODES:
+        raise PtpError(f"{where}: accel {job.accel!r} is unknown; expected one of {', '.join(ACCEL_MODES)}")
+    if not job.inputs:
+        raise PtpError(f"{where}: no inputs; give waypoint files or globs")
+    return job
+
+
+def _text(where: Path, key: str, value: Any) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise PtpError(f"{where}: {key} must be a non-empty string, got {value!r}")
+    return value
+
+
+def _texts(where: Path, key: str, value: Any) -> tuple[str, ...]:
+    if not isinstance(value, list):
+        raise PtpError(f"{where}: {key} must be a list of strings, got {value!r}")
+    return tuple(_text(where, f"{key}[{i}]", v) for i, v in enumerate(value))
+
+
+def _flag(where: Path, key: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise PtpError(f"{where}: {key} must be true or false, got {value!r}")
+    return value
+
+
+def _rate(where: Path, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+        raise PtpError(f"{where}: rate must be a finite number of Hz, at least 0 (0: no samples), got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class Input:
+    """One waypoint file of a job: its name in the dataset, where it is, and its part file name."""
+
+    source: str
+    path: Path
+    part: str
+
+
+@dataclass(frozen=True)
+class Batch:
+    """A job ready to run: its inputs and the fingerprint of everything besides them that shapes results."""
+
+    job: Job
+    robot_folder: Path
+    inputs: tuple[Input, ...]
+    fingerprint: str
+    run: dict[str, Any]  # robot, config, accel as recorded in segments and runs
+
+
+def expand_inputs(job: Job) -> tuple[Input, ...]:
+    """Every file the job's globs match, sorted by source; a plain path is kept even if missing."""
+    sources: set[str] = set()
+    for pattern in job.inputs:
+        if glob.has_magic(pattern):
+            matches = glob.glob(pattern, root_dir=job.folder, recursive=True)
+            sources.update(m for m in matches if (job.folder / m).is_file())
+        else:
+            sources.add(pattern)
+    if not sources:
+        raise PtpError(f"job {job.name}: the inputs {', '.join(job.inputs)} match no files in {job.folder}")
+    return tuple(Input(s, job.folder / s, part_name(s)) for s in sorted(sources))
+
+
+def part_name(source: str) -> str:
+    """File name (no suffix) of a source's parts: readable stem plus a hash of the whole source."""
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", Path(source).stem)[:40]
+    return f"{stem}-{hashlib.sha256(source.encode()).hexdigest()[:12]}"
+
+
+def prepare(job: Job) -> Batch:
+    """Load the job's robot, check its configuration, find the inputs and fingerprint the parameters."""
+    from ptp_tui import __version__
+    from ptp_tui.results import run_parameters
+    from ptp_tui.robot import load_robot
+
+    robot = load_robot(job.robot)
+    if robot.has_dynamics and job.config is not None:
+        raise PtpError(f"job {job.name}: robot {robot.name} derives its limits from its model; config applies to tabulated robots")
+    if not robot.has_dynamics:
+        robot.config(job.config)
+    params = {
+        "version": __version__, "robot": robot_digest(robot.folder), "config": job.config, "accel": job.accel,
+        "methods": job.methods, "rate": job.rate, "verify": job.verify, "degrees": job.degrees,
+    }
+    fingerprint = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()
+    return Batch(job, robot.folder, expand_inputs(job), fingerprint, run_parameters(robot, job.config, job.accel))
+
+
+def robot_digest(folder: Path) -> str:
+    """Hash of a robot's drive sheet and URDF, so a changed robot replans every input."""
+    sheet = folder / "robot.toml"
+    digest = hashlib.sha256(sheet.read_bytes())
+    urdf = tomllib.loads(sheet.read_text(encoding="utf-8")).get("urdf")
+    if isinstance(urdf, str) and (folder / urdf).is_file():
+        digest.update((folder / urdf).read_bytes())
+    return digest.hexdigest()
+
+
+def content_key(fingerprint: str, data: bytes) -> str:
+    """The content hash of one input: its bytes plus the job's fingerprint."""
+    return hashlib.sha256(fingerprint.encode() + hashlib.sha256(data).digest()).hexdigest()
+
+
+def stamp() -> str:
+    """Local time now, ISO 8601 with its UTC offset, to the second."""
+    return datetime.now().astimezone().isoformat(timespec="seconds")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What happened to one input: ok, skipped (unchanged since its last success) or error."""
+
+    source: str
+    status: str
+    rows: tuple[dict[str, Any], ...]  # runs rows, one per method
+    error: str | None = None
+    seconds: float = 0.0
+    at: str = field(default_factory=stamp)
+
+
+def table_paths(output: Path, part: str) -> dict[str, Path]:
+    """Where an input's part of each table goes: `<table>-<part>.parquet` in the output folder."""
+    return {table: output / f"{table}-{part}.parquet" for table in TABLES}
+
+
+def wanted_tables(job: Job) -> set[str]:
+    """The tables a job writes for every input: segments, samples at a positive rate, verify if on."""
+    return {"segments"} | ({"samples"} if job.rate > 0 else set()) | ({"verify"} if job.verify else set())
+
+
+def run_input(batch: Batch, item: Input, force: bool) -> Outcome:
+    """Plan one input with every method and write its parts, or skip it if its parts are current."""
+    start = time.perf_counter()
+    paths = table_paths(batch.job.output, item.part)
+    key = None
+    try:
+        key = content_key(batch.fingerprint, item.path.read_bytes())
+        done = None if force else finished_rows(paths, key, wanted_tables(batch.job))
+        if done is not None:
+            return Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
+        rows = plan_and_write(batch, item, key, paths)
+    except Exception as exc:  # one bad input must not stop the batch: record it and go on
+        message = error_message(exc, item.path)
+        for table in reversed(TABLES):
+            paths[table].unlink(missing_ok=True)
+        rows = tuple(
+            {**batch.run, "source": item.source, "method": m, "status": "error", "error": message, "content_hash": key}
+            for m in batch.job.methods
+        )
+    failed = [r["error"] for r in rows if r["status"] == "error"]
+    status = "error" if failed else "ok"
+    return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start)
+
+
+def error_message(exc: Exception, path: Path) -> str:
+    """The runs table's error text: a PtpError as it is, a file error with its file, anything else as internal."""
+    if isinstance(exc, PtpError):
+        return str(exc)
+    if isinstance(exc, OSError):
+        return f"{exc.filename or path}: {exc.strerror or exc}"
+    return f"internal error: {type(exc).__name__}: {exc}"
+
+
+def finished_rows(paths: dict[str, Path], key: str, wanted: set[str]) -> list[dict[str, Any]] | None:
+    """The runs rows stored with an input's parts if every method succeeded from `key` and exactly the
+    wanted parts are there; None if the input must be planned again."""
+    import polars as pl
+
+    if any(path.is_file() != (table in wanted) for table, path in paths.items()):
+        return None
+    try:
+        meta = pl.read_parquet_metadata(paths["segments"])
+    except (OSError, pl.exceptions.PolarsError):
+        return None
+    if meta.get(HASH_KEY) != key:
+        return None
+    rows = json.loads(meta[RUNS_KEY])
+    if any(r["status"] != "ok" for r in rows):
+        return None
+    return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
+
+
+def plan_and_write(batch: Batch, item: Input, key: str, paths: dict[str, Path]) -> tuple[dict[str, Any], ...]:
+    """Plan (and verify) every method on one input, write its parts (segments last), return its runs rows.
+
+    A method whose verification fails is written all the same (verify.parquet says where it fails)
+    and its runs row is an error, so a rerun plans it again."""
+    import polars as pl
+
+    from ptp_tui.api import plan_robot
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_atomic
+    from ptp_tui.waypoints import read_waypoints
+
+    job = batch.job
+    robot = worker_robot(batch.robot_folder)
+    points = read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+    trajs, rows = [], []
+    for method in job.methods:
+        start = time.perf_counter()
+        traj = plan_robot(robot, points.positions, method, job.config, job.accel)
+        rows.append({
+            **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
+            "n_segments": traj.n_segments, "total_time": traj.total_time,
+            "plan_seconds": time.perf_counter() - start, "planned_at": datetime.now(timezone.utc),
+        })
+        trajs.append(traj)
+    reports = verify_all(robot, trajs, job) if job.verify else []
+    for row, report in zip(rows, reports):
+        row["verified"] = report.ok
+        if not report.ok:
+            from ptp_tui.verify_text import format_violation
+
+            row.update(status="error", error=f"{row['method']}: verification failed: {format_violation(report.violations()[0])}")
+    frames = {
+        "samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs]) if job.rate > 0 else None,
+        "verify": pl.concat([verify_frame(r, item.source, batch.run) for r in reports]) if reports else None,
+        "segments": pl.concat([segments_frame(t, item.source, batch.run) for t in trajs]),
+    }
+    stored = json.dumps([{**r, "planned_at": r["planned_at"].isoformat()} for r in rows])
+    for table in TABLES:
+        if frames[table] is None:
+            paths[table].unlink(missing_ok=True)
+            continue
+        meta = {HASH_KEY: key, RUNS_KEY: stored} if table == "segments" else None
+        write_atomic(frames[table], paths[table], metadata=meta)
+    return tuple(rows)
+
+
+def verify_all(robot: Any, trajs: list, job: Job) -> list:
+    """Every trajectory checked against the robot's own limits and torques (verify.py), also at the sample times."""
+    from ptp_tui.verify import verify_plan
+
+    return [verify_plan(robot, t, job.config, job.accel, job.rate) for t in trajs]
+
+
+_robots: dict[Path, Any] = {}
+
+
+def worker_robot(folder: Path) -> Any:
+    """The robot of a folder, loaded once per process (each worker loads its own)."""
+    if folder not in _robots:
+        from ptp_tui.robot import load_robot
+
+        _robots[folder] = load_robot(folder)
+    return _robots[folder]
+
+
+@dataclass(frozen=True)
+class Result:
+    """A finished (or stopped) run: the outcome of every input it got to, in input order."""
+
+    batch: Batch
+    outcomes: tuple[Outcome, ...]
+    complete: bool  # every input was run (not stopped by --fail-fast)
+    seconds: float
+    workers: int
+    pruned: tuple[str, ...] = ()
+
+    def count(self, status: str) -> int:
+        return sum(o.status == status for o in self.outcomes)
+
+    @property
+    def exit_code(self) -> int:
+        """0 when every input succeeded (or was unchanged), 1 when some failed or were not run."""
+        return 0 if self.complete and self.count("error") == 0 else 1
+
+
+@contextmanager
+def locked(output: Path) -> Iterator[None]:
+    """Hold the output folder's lock file for the run; a second run fails at once with a clear message."""
+    try:
+        output.mkdir(parents=True, exist_ok=True)
+        handle = open(output / LOCK, "a+", encoding="utf-8")
+    except OSError as exc:
+        raise PtpError(f"{output}: cannot create the output folder or its lock: {exc.strerror or exc}") from None
+    with handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            raise PtpError(
+                f"{output / LOCK}: another run is writing to this output folder ({holder}); "
+                "nothing was done: wait for it to finish, or give another output folder"
+            ) from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"pid {os.getpid()} since {stamp()}\n")
+        handle.flush()
+        yield
+
+
+def run_batch(
+    batch: Batch, workers: int = 1, force: bool = False, fail_fast: bool = False,
+    report: Callable[[Outcome], None] = lambda outcome: None,
+) -> Result:
+    """Run every input (in `workers` processes), report each outcome, then write runs.parquet."""
+    output = batch.job.output
+    start = time.perf_counter()
+    with locked(output):
+        remove_temporaries(output)
+        runner = run_parallel if workers > 1 else run_serial
+        outcomes, complete = runner(batch, workers, force, fail_fast, report)
+        order = {item.source: i for i, item in enumerate(batch.inputs)}
+        outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
+        write_runs(batch, outcomes)
+        pruned = prune(batch) if complete else ()
+    return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned)
+
+
+def run_serial(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
+    """Every input in this process, in order."""
+    outcomes = []
+    for item in batch.inputs:
+        outcome = run_input(batch, item, force)
+        outcomes.append(outcome)
+        report(outcome)
+        if fail_fast and outcome.status == "error":
+            return outcomes, len(outcomes) == len(batch.inputs)
+    return outcomes, True
+
+
+def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
+    """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks)."""
+    outcomes: list[Outcome] = []
+    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+        pending: set[Future] = {pool.submit(run_input, batch, item, force) for item in batch.inputs}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                outcomes.append(future.result())
+                report(outcomes[-1])
+            if fail_fast and any(o.status == "error" for o in outcomes):
+                for future in pending:
+                    future.cancel()
+                finished = [f for f in pending if not f.cancelled()]
+                for future in finished:
+                    outcomes.append(future.result())
+                    report(outcomes[-1])
+                return outcomes, len(outcomes) == len(batch.inputs)
+    return outcomes, True
+
+
+def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
+    """runs.parquet: one row per input and method of this run, with the job's parameters."""
+    from ptp_tui.results import runs_frame, write_atomic
+
+    job = batch.job
+    params = {"job": job.name, "rate": job.rate, "verify": job.verify, "degrees": job.degrees}
+    rows = [{**row, **params} for o in outcomes for row in o.rows]
+    try:
+        write_atomic(runs_frame(rows), job.output / "runs.parquet")
+    except OSError as exc:
+        raise PtpError(f"{job.output}: cannot write runs.parquet: {exc.strerror or exc}") from None
+
+
+def remove_temporaries(output: Path) -> None:
+    """Delete the temporary files a killed run left behind (never read: they are not *.parquet)."""
+    for tmp in output.glob(".*.tmp"):
+        tmp.unlink(missing_ok=True)
+
+
+def prune(batch: Batch) -> tuple[str, ...]:
+    """Remove the parts of sources no longer among the job's inputs, so the dataset matches runs.parquet."""
+    keep = {item.part for item in batch.inputs}
+    removed = []
+    for table in TABLES:
+        for path in sorted(batch.job.output.glob(f"{table}-*.parquet")):
+            if path.stem.removeprefix(f"{table}-") not in keep:
+                path.unlink()
+                removed.append(str(path))
+    return tuple(removed)
+
+
+def log_line(outcome: Outcome) -> str:
+    """One line per input for the log: timestamp, status, source and what happened."""
+    head = f"{outcome.at} {outcome.status:<7} {outcome.source}"
+    if outcome.status == "error":
+        return f"{head}: {outcome.error}"
+    times = ", ".join(f"{r['method']} {r['total_time']:.4f} s" for r in outcome.rows)
+    when = f"planned in {outcome.seconds:.3f} s" if outcome.status == "ok" else "unchanged since its last success"
+    return f"{head}: {times} ({when})"
+
+
+def summary_text(result: Result) -> str:
+    """The closing table: inputs per status, then every failed input with its error."""
+    job = result.batch.job
+    total = len(result.batch.inputs)
+    not_run = total - len(result.outcomes)
+    lines = [
+        f"job {job.name}: {total} inputs x {len(job.methods)} methods ({', '.join(job.methods)}) -> {job.output}",
+        f"{'status':<8} {'inputs':>7}",
+        *(f"{s:<8} {result.count(s):>7}" for s in ("ok", "skipped", "error")),
+    ]
+    if not_run:
+        lines.append(f"{'not run':<8} {not_run:>7}  (stopped by --fail-fast)")
+    lines.append(f"{'total':<8} {total:>7}  in {result.seconds:.2f} s with {result.workers} worker(s)")
+    if result.pruned:
+        lines.append(f"removed {len(result.pruned)} part file(s) of sources no longer in the job")
+    failed = [o for o in result.outcomes if o.status == "error"]
+    if failed:
+        lines.append("failed inputs:")
+        lines.extend(f"  {o.source}: {o.error}" for o in failed)
+    return "\n".join(lines) + "\n"
+
+
+def summary_json(result: Result) -> dict[str, Any]:
+    """The run as plain data (what `ptp batch --json` prints)."""
+    job = result.batch.job
+    return {
+        "job": job.name, "output": str(job.output), "methods": list(job.methods), "workers": result.workers,
+        "inputs": len(result.batch.inputs), "ok": result.count("ok"), "skipped": result.count("skipped"),
+        "error": result.count("error"), "not_run": len(result.batch.inputs) - len(result.outcomes),
+        "seconds": result.seconds, "exit_code": result.exit_code, "pruned": list(result.pruned),
+        "results": [{"source": o.source, "status": o.status, "error": o.error} for o in result.outcomes],
+    }
+
+
+def direct_job(
+    patterns: list[str], robot: str, output: Path, config: str | None, methods: list[str] | None,
+    accel: str, rate: float, degrees: bool, verify: bool,
+) -> Job:
+    """A job from waypoint files or globs named on the command line (relative to the current folder)."""
+    return check_job(
+        "ptp batch", name="batch", robot=robot, inputs=tuple(patterns), folder=Path.cwd(), output=output.resolve(),
+        config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=_rate("ptp batch", rate),
+        degrees=degrees, verify=verify,
+    )
+
