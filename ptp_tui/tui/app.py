@@ -10,6 +10,7 @@ from pathlib import Path
 
 from textual.app import App, ComposeResult
 from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
 
 from ptp_tui.errors import PtpError
@@ -21,6 +22,7 @@ from ptp_tui.tui.tables import CompareTable, JointsTable, RunsTable, SegmentsTab
 from ptp_tui.tui.whatif import WhatIfPanel
 
 VIEWS = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
+FOCUS = {"browse": "#segments", "joints-view": "#joints", "plot-view": "#plot", "compare-view": "#compare"}
 SEGMENT = Binding.Group("Segment", compact=True)
 RUN = Binding.Group("Run", compact=True)
 PLOT = Binding.Group("Plot", compact=True)
@@ -30,6 +32,9 @@ class PtpApp(App[None]):
     """Browse runs, segments and joints, plot the motion, compare methods, and try what-if changes."""
 
     CSS_PATH = "ptp.tcss"
+    # From 140x40 the Browse view also shows the chosen segment's joints and the plot.
+    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (140, "-wide")]
+    VERTICAL_BREAKPOINTS = [(0, "-short"), (40, "-tall")]
     TITLE = "ptp_tui"
     ENABLE_COMMAND_PALETTE = False
     BINDINGS = [
@@ -76,10 +81,14 @@ class PtpApp(App[None]):
         yield Static(id="context")
         with TabbedContent(initial="browse"):
             with TabPane("1 Browse", id="browse"):
-                yield RunsTable()
-                yield SegmentsTable()
+                with Horizontal(id="browse-top"):
+                    with Vertical(id="browse-tables"):
+                        yield RunsTable()
+                        yield SegmentsTable()
+                    yield JointsTable(id="browse-joints", classes="wide-only")
+                yield TrajectoryPlot(id="browse-plot", classes="wide-only")
             with TabPane("2 Joints", id="joints-view"):
-                yield JointsTable()
+                yield JointsTable(id="joints")
             with TabPane("3 Plot", id="plot-view"):
                 yield TrajectoryPlot(id="plot")
             with TabPane("4 Compare", id="compare-view"):
@@ -123,8 +132,10 @@ class PtpApp(App[None]):
             f"segment {k + 1}/{traj.n_segments}: {traj.durations[k]:.4f} s · total {traj.total_time:.4f} s"
         )
         self.query_one(SegmentsTable).move_to(k)
-        self.query_one(JointsTable).show(run, k)
-        self.query_one(TrajectoryPlot).draw(run, k, self.quantity, self.joint)
+        for table in self.query(JointsTable):
+            table.show(run, k)
+        for plot in self.query(TrajectoryPlot):
+            plot.draw(run, k, self.quantity, self.joint)
         if self.query_one(TabbedContent).active == "compare-view":
             self.show_comparison()
 
@@ -173,10 +184,10 @@ class PtpApp(App[None]):
     def action_view(self, view: str) -> None:
         """Show a view and focus inside it (a focus left in a hidden view would switch back to it)."""
         self.query_one(TabbedContent).active = view
-        pane = self.query_one(f"#{view}", TabPane)
-        focusable = [w for w in pane.query("*") if w.focusable]
-        if focusable:
-            focusable[-1 if view == "browse" else 0].focus()
+        if view in FOCUS:
+            self.query_one(FOCUS[view]).focus()
+        else:
+            next(w for w in self.query_one(f"#{view}", TabPane).query("*") if w.focusable).focus()
 
     def action_segment(self, step: int) -> None:
         self.segment = (self.segment + step) % self.run_now.trajectory.n_segments

@@ -23,7 +23,7 @@ HELP = """\
 | `p` `v` `a` `k` | plot position, velocity, acceleration, jerk |
 | `t` | plot joint torque (robots with a dynamic model) |
 | `j` `J` | plot the next / previous joint, or all joints |
-| `w` | what-if: change method, configuration, acceleration mode, torque margin, accel time |
+| `w` | what-if: change method, configuration, acceleration mode, torque margin, accel time (`enter` applies a number, `up` `down` step it) |
 | `r` | undo the what-if changes of the trajectory |
 | `s` | save the trajectory (segments.parquet, samples.parquet) into a folder |
 | `o` | open a results folder, or a waypoint file planned on the current robot |

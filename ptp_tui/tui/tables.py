@@ -41,8 +41,8 @@ def factor(value: float) -> Text:
 class Table(DataTable):
     """A row-cursor table filled from plain rows; programmatic cursor moves post no messages."""
 
-    def __init__(self, *columns: str, id: str) -> None:
-        super().__init__(id=id, cursor_type="row", zebra_stripes=True)
+    def __init__(self, *columns: str, id: str, classes: str | None = None) -> None:
+        super().__init__(id=id, classes=classes, cursor_type="row", zebra_stripes=True)
         self.add_columns(*columns)
 
     def fill(self, rows: list[list], row: int = 0) -> None:
@@ -107,8 +107,8 @@ class JointsTable(Table):
     TORQUE = ("τ/rated",)
     POSITIONS = ("q0 rad", "q1 rad")
 
-    def __init__(self) -> None:
-        super().__init__(*self.COLUMNS, *self.POSITIONS, id="joints")
+    def __init__(self, id: str, classes: str | None = None) -> None:
+        super().__init__(*self.COLUMNS, *self.POSITIONS, id=id, classes=classes)
 
     def show(self, run: Run, segment: int) -> None:
         traj, k = run.trajectory, segment

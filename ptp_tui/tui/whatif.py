@@ -1,6 +1,7 @@
 """The what-if panel: change method, configuration, acceleration mode, torque margin or acceleration time.
 
-Every valid change is posted at once as a `WhatIfPanel.Request`; the app re-plans
+A choice in a list, or a number confirmed with enter (or by leaving its field, or
+stepped with up and down), is posted as a `WhatIfPanel.Request`; the app re-plans
 through the session and shows the new run everywhere. Invalid values are shown in
 red under the form and change nothing.
 """
@@ -9,7 +10,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from textual import on
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Grid, Horizontal, Vertical
 from textual.message import Message
 from textual.widgets import Button, Input, Label, Select, Static
@@ -18,6 +21,24 @@ from ptp_tui.limits import ACCEL_MODES
 from ptp_tui.planner import METHODS
 from ptp_tui.tui.session import Run
 from ptp_tui.tui.tables import WhatIfTable, short_source
+
+
+class NumberField(Input):
+    """A number input that up and down step by `step` and submit at once."""
+
+    BINDINGS = [Binding("up", "step(1)", "more", show=False), Binding("down", "step(-1)", "less", show=False)]
+
+    def __init__(self, step: float, id: str) -> None:
+        super().__init__(type="number", compact=True, id=id)
+        self.step = step
+
+    def action_step(self, sign: int) -> None:
+        try:
+            value = float(self.value) + sign * self.step
+        except ValueError:
+            return
+        self.value = f"{round(value, 6):g}"
+        self.post_message(self.Submitted(self, self.value))
 
 
 class WhatIfPanel(Vertical):
@@ -40,9 +61,9 @@ class WhatIfPanel(Vertical):
             yield Label("acceleration mode")
             yield Select([(a, a) for a in ACCEL_MODES], allow_blank=False, compact=True, id="wi-accel")
             yield Label("torque margin")
-            yield Input(type="number", compact=True, id="wi-margin")
+            yield NumberField(0.05, id="wi-margin")
             yield Label("accel time s")
-            yield Input(type="number", compact=True, id="wi-time")
+            yield NumberField(0.01, id="wi-time")
         with Horizontal(id="whatif-result-row"):
             yield Static(id="whatif-result")
             yield Button("Save (s)", compact=True, id="wi-save")
@@ -57,14 +78,16 @@ class WhatIfPanel(Vertical):
         self.query_one("#whatif-title", Static).update(f"What-if on {short_source(run.source)}, {run.method}")
         self.show_error("")
         config = self.query_one("#wi-config", Select)
-        with self.app.prevent(Select.Changed, Input.Changed):
+        with self.app.prevent(Select.Changed):
             self.query_one("#wi-method", Select).value = run.method
             config.set_options([(c, c) for c in (bot.configs if bot else ())])
             if run.config and bot and run.config in bot.configs:
                 config.value = run.config
             self.query_one("#wi-accel", Select).value = run.accel
-            self.query_one("#wi-margin", Input).value = f"{bot.torque_margin:g}" if bot else ""
-            self.query_one("#wi-time", Input).value = f"{bot.accel_time:g}" if bot else ""
+            for wid, value in (("#wi-margin", bot and bot.torque_margin), ("#wi-time", bot and bot.accel_time)):
+                field = self.query_one(wid, Input)
+                if not field.has_focus:  # never rewrite what the user is typing
+                    field.value = "" if value is None else f"{value:g}"
         dynamic = bool(bot and bot.has_dynamics)
         for wid, usable in (("#wi-method", bot is not None), ("#wi-config", bot is not None and not dynamic),
                             ("#wi-accel", dynamic), ("#wi-margin", dynamic), ("#wi-time", dynamic)):
@@ -84,15 +107,15 @@ class WhatIfPanel(Vertical):
         if event.value is not Select.NULL:
             self.post_message(self.Request({key: event.value}))
 
-    def on_input_changed(self, event: Input.Changed) -> None:
+    @on(Input.Submitted)
+    @on(Input.Blurred)
+    def apply_number(self, event: Input.Submitted | Input.Blurred) -> None:
         key = {"wi-margin": "torque_margin", "wi-time": "accel_time"}[event.input.id]
-        if not event.value.strip():
-            return
+        text = event.value.strip()
         try:
-            value = float(event.value)
+            value: float | str = float(text)
         except ValueError:
-            self.show_error(f"{event.input.id[3:]}: {event.value!r} is not a number")
-            return
+            value = text  # the session says what is wrong with it
         self.post_message(self.Request({key: value}))
 
     async def on_button_pressed(self, event: Button.Pressed) -> None:
