@@ -52,7 +52,7 @@ def best_time(action: Callable[[], Any], repeats: int) -> float:
 
 
 def machine() -> dict[str, Any]:
-    """What the numbers were measured on: cores, CPU model, memory, Python and library versions."""
+    """What the numbers were measured on: cores, CPU model, memory, Python and library versions, load."""
     cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
                 if line.startswith("model name")), platform.processor())
     memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
@@ -65,6 +65,7 @@ def machine() -> dict[str, Any]:
     return {
         "nproc": os.cpu_count(), "cpu": cpu, "memory_gib": round(memory / 2**30, 1),
         "python": platform.python_version(), "platform": platform.platform(), "packages": versions,
+        "load_average": os.getloadavg(),
     }
 
 
