@@ -6,9 +6,14 @@ from typing import Any
 
 import numpy as np
 
+from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.limits import segment_limits
+from ptp_tui.planner import METHODS as POINT_TO_POINT
 from ptp_tui.planner import Trajectory, plan
 from ptp_tui.robot import Robot
+from ptp_tui.zone import Zone
+
+METHODS = (*POINT_TO_POINT, "continuous")  # every method plan_robot plans with
 
 
 def plan_robot(
@@ -17,13 +22,26 @@ def plan_robot(
     method: str = "proposed",
     config: str | None = None,
     accel: str = "paper",
-) -> Trajectory:
-    """Plan `positions` (n_points, n_joints, rad) on `robot` with its limits per segment."""
-    return plan(positions, segment_limits(robot, positions, config, accel), robot.joint_names, method)
+    blend: str = "through",
+    zone: Zone | None = None,
+) -> Trajectory | ContinuousTrajectory:
+    """Plan `positions` (n_points, n_joints, rad) on `robot` with its limits per segment.
+
+    The continuous method passes intermediate waypoints in motion: exactly (`blend`
+    "through") or within `zone` ("zone"), see `ptp_tui.continuous`.
+    """
+    limits = segment_limits(robot, positions, config, accel)
+    if method == "continuous":
+        from ptp_tui.continuous import plan_on_robot
+
+        return plan_on_robot(robot, np.asarray(positions, float), limits, blend, zone)
+    return plan(positions, limits, robot.joint_names, method)
 
 
-def segment_summary(traj: Trajectory) -> list[dict[str, Any]]:
+def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, Any]]:
     """Per segment: duration, max-displacement joint, operational factors and limiting joints."""
+    if isinstance(traj, ContinuousTrajectory):
+        return continuous_summary(traj)
     names = traj.joint_names
     factors = traj.operational_factors
     limiting = traj.limiting_joints
@@ -60,11 +78,35 @@ def _active_limits(traj: Trajectory, k: int) -> list[str]:
     return active
 
 
-def trajectory_summary(traj: Trajectory, source: str) -> dict[str, Any]:
+def continuous_summary(traj: ContinuousTrajectory) -> list[dict[str, Any]]:
+    """Per segment of a continuous trajectory: its times and, per joint, how it passes the waypoint it ends on."""
+    names = traj.joint_names
+    passing, deviation = traj.passing, traj.deviation
+
+    def per_joint(values: np.ndarray) -> dict[str, float]:
+        return {n: float(x) for n, x in zip(names, values)}
+
+    return [
+        {
+            "segment": k,
+            "start_time": float(traj.start_times[k]),
+            "duration": float(traj.durations[k]),
+            "displacement": float(np.abs(traj.displacement[k]).max(initial=0.0)),
+            "end_velocity": per_joint(passing.qd[k + 1]),
+            "end_acceleration": per_joint(passing.qdd[k + 1]),
+            "end_deviation": per_joint(deviation[k + 1]),
+        }
+        for k in range(traj.n_segments)
+    ]
+
+
+def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> dict[str, Any]:
     """The whole plan as plain data, the same as `ptp plan --json` prints."""
+    extra = {"blend": traj.blend} if isinstance(traj, ContinuousTrajectory) else {}
     return {
         "source": source,
         "method": traj.method,
+        **extra,
         "total_time": traj.total_time,
         "n_segments": traj.n_segments,
         "segments": segment_summary(traj),

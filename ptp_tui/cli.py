@@ -57,7 +57,20 @@ RobotArg = Annotated[str, typer.Option("--robot", "-r", help="Bundled robot name
 ConfigOpt = Annotated[str | None, typer.Option("--config", "-c", help="Configuration of a tabulated robot (e.g. A, B, C).")]
 MethodOpt = Annotated[
     list[str] | None,
-    typer.Option("--method", "-m", help="proposed or reference; repeat to compare both. [default: proposed]"),
+    typer.Option(
+        "--method", "-m", help="proposed, reference or continuous; repeat to compare them. [default: proposed]"
+    ),
+]
+BlendOpt = Annotated[
+    str, typer.Option("--blend", help="Continuous method: pass waypoints exactly (through) or round corners (zone).")
+]
+ToleranceOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--tolerance",
+        help="Zone blending: deviation allowed at each waypoint, rad (0.01), rad per joint (0.01,0.02,...) "
+        "or a percentage of the segment (10%).",
+    ),
 ]
 AccelOpt = Annotated[str, typer.Option("--accel", help="Acceleration limits of dynamic robots: paper or coupled.")]
 RateOpt = Annotated[float, typer.Option("--rate", help="Sample rate of samples.parquet in Hz (0: no samples).")]
@@ -70,13 +83,29 @@ def check_rate(rate: float) -> float:
 
 
 def check_methods(methods: list[str] | None) -> list[str]:
-    from ptp_tui.planner import METHODS
+    from ptp_tui.api import METHODS
 
     chosen = list(dict.fromkeys(methods or ["proposed"]))
     for m in chosen:
         if m not in METHODS:
             fail(f"--method {m!r} is unknown; expected one of {', '.join(METHODS)}", 2)
     return chosen
+
+
+def check_blend(methods: list[str], blend: str, tolerance: str | None) -> Any:
+    """The zone of --blend zone --tolerance T (None for through); --blend and --tolerance need the continuous method."""
+    from ptp_tui.continuous import BLENDS
+    from ptp_tui.zone import parse_zone
+
+    if blend not in BLENDS:
+        fail(f"--blend {blend!r} is unknown; expected one of {', '.join(BLENDS)}", 2)
+    if (blend != "through" or tolerance is not None) and "continuous" not in methods:
+        fail("--blend and --tolerance apply to --method continuous", 2)
+    if blend == "zone" and tolerance is None:
+        fail("--blend zone needs --tolerance: rad (0.01), rad per joint (0.01,0.02,...) or a percentage (10%)", 2)
+    if blend == "through" and tolerance is not None:
+        fail("--tolerance applies to --blend zone (through passes every waypoint exactly)", 2)
+    return guarded(2, lambda: parse_zone(tolerance)) if blend == "zone" else None
 
 
 @app.command()
@@ -96,6 +125,8 @@ def plan(
     torque_safe: Annotated[
         bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
     ] = False,
+    blend: BlendOpt = "through",
+    tolerance: ToleranceOpt = None,
 ) -> None:
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import plan_robot, trajectory_summary
@@ -104,9 +135,10 @@ def plan(
 
     methods = check_methods(method)
     check_rate(rate)
+    zone = check_blend(methods, blend, tolerance)
     bot = guarded(2, lambda: load_robot(robot))
     points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees))
-    trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel) for m in methods])
+    trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
     safe = guarded(2, lambda: make_torque_safe(bot, trajs, config, accel, rate)) if torque_safe else []
     trajs = [s.trajectory for s in safe] or trajs
     reports = guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate)) if verify else []
@@ -163,9 +195,16 @@ def write_plan(
 
 def make_torque_safe(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
     """--torque-safe: every trajectory re-planned within rated torque (torque_safe.py)."""
-    from ptp_tui.torque_safe import torque_safe_plan
+    import numpy as np
 
-    return [torque_safe_plan(bot, t, config, accel, rate) for t in trajs]
+    from ptp_tui.torque_safe import TorqueSafePlan, torque_safe_plan
+
+    def safe(t: Any) -> Any:
+        if t.method == "continuous":  # planned within rated torque already (continuous.plan_on_robot)
+            return TorqueSafePlan(t, np.ones((t.n_segments, 3)), t.total_time)
+        return torque_safe_plan(bot, t, config, accel, rate)
+
+    return [safe(t) for t in trajs]
 
 
 def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
@@ -291,7 +330,7 @@ def limits(
         typer.Option(
             "--at",
             help="A configuration: one comma-separated value per joint (rad, deg with --degrees; m for prismatic "
-            "joints). Repeat for more. [default: the robot's home]",
+            "joints). Repeat for more; without it, the robot's home.",
         ),
     ] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="--at angles are in degrees.")] = False,
@@ -334,50 +373,6 @@ def parse_configuration(text: str, robot: Any, degrees: bool) -> Any:
             raise PtpError(f"--at {text!r}: joint {j.name} = {x:.6g} is outside its position limits {lo:.6g} .. {hi:.6g}")
     return values
 
-
-@app.command()
-def tui(
-    path: Annotated[
-        Path | None,
-        typer.Argument(
-            help="A results folder (every segments*.parquet under it) or a waypoint file (needs --robot). "
-            "Without it: the paper's Table 6 (on paper6 unless --robot says otherwise)."
-        ),
-    ] = None,
-    robot: Annotated[
-        str | None, typer.Option("--robot", "-r", help="Robot to plan a waypoint file on (see `ptp robots`).")
-    ] = None,
-    config: ConfigOpt = None,
-    method: Annotated[
-        list[str] | None, typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.")
-    ] = None,
-    accel: AccelOpt = "paper",
-    degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
-) -> None:
-    """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
-    from ptp_tui.planner import METHODS
-    from ptp_tui.robot import load_robot
-    from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
-    from ptp_tui.waypoints import read_waypoints
-
-    methods = tuple(check_methods(method or list(METHODS)))
-    if path is not None and not path.exists():
-        fail(f"{path}: no such results folder or waypoint file", 1)
-    session = Session()
-    if path is not None and path.is_dir():
-        if robot is not None:
-            fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
-        guarded(1, lambda: session.add_results(path))
-    else:
-        if path is not None and robot is None:
-            fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
-        source = EXAMPLE if path is None else path
-        bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
-        points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees))
-        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel))
-    from ptp_tui.tui.app import PtpApp
-
-    PtpApp(session).run()
 
 @app.command()
 def batch(
@@ -466,6 +461,50 @@ def batch_progress(total: int) -> Iterator[Callable[[Any], None]]:
 
         yield report
 
+
+@app.command()
+def tui(
+    path: Annotated[
+        Path | None,
+        typer.Argument(
+            help="A results folder (every segments*.parquet under it) or a waypoint file (needs --robot). "
+            "Without it: the paper's Table 6 (on paper6 unless --robot says otherwise)."
+        ),
+    ] = None,
+    robot: Annotated[
+        str | None, typer.Option("--robot", "-r", help="Robot to plan a waypoint file on (see `ptp robots`).")
+    ] = None,
+    config: ConfigOpt = None,
+    method: Annotated[
+        list[str] | None, typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.")
+    ] = None,
+    accel: AccelOpt = "paper",
+    degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
+) -> None:
+    """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
+    from ptp_tui.planner import METHODS
+    from ptp_tui.robot import load_robot
+    from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
+    from ptp_tui.waypoints import read_waypoints
+
+    methods = tuple(check_methods(method or list(METHODS)))
+    if path is not None and not path.exists():
+        fail(f"{path}: no such results folder or waypoint file", 1)
+    session = Session()
+    if path is not None and path.is_dir():
+        if robot is not None:
+            fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
+        guarded(1, lambda: session.add_results(path))
+    else:
+        if path is not None and robot is None:
+            fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
+        source = EXAMPLE if path is None else path
+        bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
+        points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees))
+        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel))
+    from ptp_tui.tui.app import PtpApp
+
+    PtpApp(session).run()
 
 def main() -> None:
     """Console entry point."""

@@ -22,11 +22,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
+from ptp_tui.robot import Robot
+
+if TYPE_CHECKING:
+    from ptp_tui.zone import Zone
 
 PHASES = 7
 BLENDS = ("through", "zone")
@@ -37,6 +42,7 @@ GRID = 9  # candidates per line search, before refinement
 REFINE = 3  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+TORQUE_SHARE = 1.0 - 1e-3  # of rated torque: what candidate segments may use, leaving room between samples
 
 FIXED, REVERSE, CARRY = 0, 1, 2  # how a joint passes a waypoint
 
@@ -63,11 +69,11 @@ class Motions:
         """Absolute end time of each segment's motion."""
         return self.start + self.duration
 
-    def at(self, k: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, ...]:
+    def at(self, k: np.ndarray, tau: np.ndarray, left: bool = False) -> tuple[np.ndarray, ...]:
         """q, qd, qdd, qddd of motion k[n] at local time tau[n] (or tau[n, joint]), clamped to the motion.
 
-        A time within rounding (`SNAP`) of a phase boundary counts as after it, so the jerk
-        is right-continuous even where the boundaries of two blended motions coincide.
+        At a phase boundary (within rounding, `SNAP`) the jerk is the one after it, or
+        with `left` the one before it, so that blended motions are summed on one side.
         """
         k = np.asarray(k, int)
         tau = np.asarray(tau, float)
@@ -75,7 +81,9 @@ class Motions:
         tau = np.clip(tau, 0.0, self.duration[k][:, None])
         starts, p, v, a = (x[k] for x in self.phase_states)
         snap = (SNAP * (1.0 + np.abs(self.end[k])))[:, None, None]
-        phase = (tau[..., None] >= starts[..., 1:PHASES] - snap).sum(axis=-1)
+        bounds = starts[..., 1:PHASES]
+        after = tau[..., None] > bounds + snap if left else tau[..., None] >= bounds - snap
+        phase = after.sum(axis=-1)
         pick = phase[..., None]
 
         def take(x: np.ndarray) -> np.ndarray:
@@ -217,10 +225,11 @@ class ContinuousTrajectory:
         return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
 
     def segment_at(self, t: np.ndarray) -> np.ndarray:
-        """Index of the segment that owns each time (a passing time belongs to the segment it ends)."""
+        """Index of the segment that owns each time (a passing time, within rounding, belongs to the segment it ends)."""
         if self.n_segments == 0:
             return np.zeros(np.shape(t), int)
-        k = np.searchsorted(self.waypoint_times[1:], t, side="left")
+        t = np.asarray(t, float)
+        k = np.searchsorted(self.waypoint_times[1:], t - SNAP * (1.0 + np.abs(t)), side="left")
         return np.minimum(k, self.n_segments - 1)
 
     def evaluate(self, t: np.ndarray) -> State:
@@ -231,20 +240,19 @@ class ContinuousTrajectory:
             zero = np.zeros_like(q)
             return State(q, zero, zero.copy(), zero.copy())
         m = self.motions
-        if self.blend == "zone":  # the latest motion started, plus the end of the one before while it lasts
-            k = np.clip(np.searchsorted(m.start, t, side="right") - 1, 0, self.n_segments - 1)
-        else:  # the segment owning t: at a waypoint, the one it ends
+        if self.blend != "zone":  # the segment owning t: at a waypoint, the one it ends
             k = self.segment_at(t)
-        state = list(m.at(k, t - m.start[k]))
-        if self.blend == "zone":
-            prev = np.maximum(k - 1, 0)
-            tail = (k > 0) & (t < m.end[prev] - SNAP * (1.0 + np.abs(m.end[prev])))
-            if tail.any():
-                rows = np.nonzero(tail)[0]
-                extra = m.at(prev[rows], t[rows] - m.start[prev[rows]])
-                state[0][rows] += extra[0] - self.waypoints[k[rows]]
-                for x, e in zip(state[1:], extra[1:]):
-                    x[rows] += e
+            return State(*m.at(k, t - m.start[k]))
+        # the latest motion started before t, plus the end of the one before while it lasts;
+        # at every boundary (within rounding) both are taken from before it, like segment_at
+        snap = SNAP * (1.0 + np.abs(t))
+        k = np.clip(np.searchsorted(m.start, t - snap, side="left") - 1, 0, self.n_segments - 1)
+        state = list(m.at(k, t - m.start[k], left=True))
+        rows = np.nonzero((k > 0) & (t <= m.end[np.maximum(k - 1, 0)] + snap))[0]
+        tail = m.at(k[rows] - 1, t[rows] - m.start[k[rows] - 1], left=True)
+        state[0][rows] += tail[0] - self.waypoints[k[rows]]
+        for x, extra in zip(state[1:], tail[1:]):
+            x[rows] += extra
         return State(*state)
 
     def sample_times(self, rate: float) -> np.ndarray:
@@ -510,21 +518,22 @@ class PassingSearch:
 
 
 def plan_through(
-    waypoints: np.ndarray,
+    base: Trajectory,
     limits: SegmentLimits,
-    joint_names: tuple[str, ...],
-    position_limits: tuple[np.ndarray, np.ndarray] | None = None,
+    position_limits: tuple[np.ndarray, np.ndarray],
+    accept: Callable[[State], bool] | None = None,
 ) -> ContinuousTrajectory:
-    """The fastest motion the search finds that passes exactly through every waypoint, at rest at both ends."""
-    waypoints = np.asarray(waypoints, float)
-    n_j = waypoints.shape[1]
-    bounds = position_limits or (np.full(n_j, -np.inf), np.full(n_j, np.inf))
-    base = plan(waypoints, limits, joint_names, "proposed")
-    search = PassingSearch(SegmentSolver(waypoints, limits, bounds), base)
+    """The fastest motion the search finds that passes exactly through `base`'s waypoints, at rest at both ends.
+
+    `base` is the point-to-point trajectory it starts from and is never slower than;
+    `accept`, if given, must approve every segment motion (the torque check).
+    """
+    waypoints = base.waypoints
+    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base)
     search.run()
     motions = search.motions()
     return ContinuousTrajectory(
-        joint_names=tuple(joint_names),
+        joint_names=base.joint_names,
         waypoints=waypoints,
         limits=limits,
         blend="through",
@@ -532,3 +541,64 @@ def plan_through(
         waypoint_times=np.concatenate([[0.0], np.cumsum(motions.duration)]),
         tolerance=np.zeros_like(waypoints),
     )
+
+
+def plan_continuous(
+    waypoints: np.ndarray,
+    limits: SegmentLimits,
+    joint_names: tuple[str, ...],
+    position_limits: tuple[np.ndarray, np.ndarray] | None = None,
+    blend: str = "through",
+    zone: Zone | None = None,
+    base: Trajectory | None = None,
+    accept: Callable[[State], bool] | None = None,
+) -> ContinuousTrajectory:
+    """A continuous trajectory through `waypoints` (n_points, n_joints) under per-segment `limits`.
+
+    `blend` is "through" (exact passage) or "zone" (within `zone`); `base` defaults to
+    the proposed point-to-point trajectory, which the result is never slower than.
+    """
+    from ptp_tui.zone import plan_zone
+
+    if blend not in BLENDS:
+        raise PtpError(f"unknown blend {blend!r}; expected one of {', '.join(BLENDS)}")
+    waypoints = np.asarray(waypoints, float)
+    n_j = waypoints.shape[1]
+    bounds = position_limits or (np.full(n_j, -np.inf), np.full(n_j, np.inf))
+    base = base if base is not None else plan(waypoints, limits, joint_names, "proposed")
+    if blend == "through":
+        return plan_through(base, limits, bounds, accept)
+    if zone is None:
+        raise PtpError("zone blending needs a tolerance (rad per joint, or a fraction of the segment)")
+    return plan_zone(base, limits, bounds, zone, accept)
+
+
+def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, blend: str, zone: Zone | None) -> ContinuousTrajectory:
+    """A continuous trajectory on `robot`: inside its position limits and, if it has a model, its rated torque.
+
+    With a dynamic model the search starts from the torque-safe point-to-point
+    trajectory, plans each segment under the limits that one slowed it to, and accepts
+    only segments within `TORQUE_SHARE` of rated torque.
+    """
+    base = plan(positions, limits, robot.joint_names, "proposed")
+    accept = None
+    if robot.has_dynamics and all(j.rated_torque is not None for j in robot.joints):
+        from ptp_tui.torque_safe import torque_safe
+
+        safe = torque_safe(robot, base, limits)
+        base = safe.trajectory
+        limits = SegmentLimits(*(x * safe.factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
+        accept = torque_within(robot, TORQUE_SHARE)
+    return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, base, accept)
+
+
+def torque_within(robot: Robot, share: float) -> Callable[[State], bool]:
+    """A check that every joint's inverse-dynamics torque (with friction) stays within `share` of rated torque."""
+    from ptp_tui.verify import joint_torques
+
+    allowed = share * np.array([j.rated_torque for j in robot.joints])
+
+    def accept(state: State) -> bool:
+        return bool(np.all(np.abs(joint_torques(robot, state)) <= allowed))
+
+    return accept

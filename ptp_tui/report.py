@@ -25,6 +25,8 @@ def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
 def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
     """One method's plan: a row per segment, then the total."""
     where = f"{robot}" + (f", configuration {config}" if config else "")
+    if summary["method"] == "continuous":
+        return format_continuous(summary, where)
     lines = [
         f"{summary['method']} method on {where}: {summary['source']}",
         f"{'seg':>3} {'start s':>8} {'time s':>8} {'max joint':>9} {'disp rad':>9} "
@@ -37,6 +39,35 @@ def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
             f"{s['displacement']:>9.4f} {s['vsf_o']:>6.3f} {s['asf_o']:>6.3f} {s['jsf_o']:>6.3f} "
             f"{s['planned_velocity']:>8.3f} {s['planned_acceleration']:>9.3f} {s['planned_jerk']:>9.2f}  {limited}"
         )
+    lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
+    return "\n".join(lines) + "\n"
+
+
+def format_continuous(summary: dict[str, Any], where: str) -> str:
+    """A continuous plan: a row per segment with the velocity, then the acceleration, each joint passes the
+    segment's end waypoint with (and, in zone blending, the largest deviation left there), then the total."""
+    zone = summary["blend"] == "zone"
+    names = list(summary["segments"][0]["end_velocity"]) if summary["segments"] else []
+    w = max([9, *(len(n) + 2 for n in names)])
+
+    def cells(values: dict[str, float]) -> str:
+        return " ".join(f"{round(values[n], 4) + 0.0:>{w}.4f}" for n in names)
+
+    joints = " ".join(f"{n:>{w}}" for n in names)
+    lines = [
+        f"continuous method ({summary['blend']} blending) on {where}: {summary['source']}",
+        f"{'seg':>3} {'start s':>8} {'time s':>8} {'disp rad':>9}  {joints}" + ("  max dev rad" if zone else ""),
+        f"{'':>31}velocity at the segment's end waypoint, rad/s",
+    ]
+    for s in summary["segments"]:
+        deviation = f"  {max(abs(x) for x in s['end_deviation'].values()):>11.6f}" if zone else ""
+        lines.append(
+            f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['displacement']:>9.4f}  "
+            f"{cells(s['end_velocity'])}{deviation}"
+        )
+    lines.append(f"{'':>31}acceleration there, rad/s^2")
+    for s in summary["segments"]:
+        lines.append(f"{s['segment'] + 1:>3} {'':>28}{cells(s['end_acceleration'])}")
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
 

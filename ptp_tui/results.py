@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from ptp_tui.continuous import ContinuousTrajectory, Motions
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
@@ -28,6 +29,16 @@ RUN_COLUMNS = {
     "robot": pl.String, "robot_folder": pl.String, "config": pl.String, "accel": pl.String,
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
 }
+# Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
+# start, duration, start velocity and acceleration, 7 phase durations and jerks per joint), and at the
+# waypoint the segment ends on, the velocity and acceleration it is passed with, the deviation left
+# there (zone blending) and the deviation allowed.
+CONTINUOUS_COLUMNS = {
+    "blend": pl.String, "motion_start": pl.Float64, "motion_duration": pl.Float64,
+    "motion_qd0": pl.Float64, "motion_qdd0": pl.Float64,
+    "phase_durations": pl.List(pl.Float64), "phase_jerks": pl.List(pl.Float64),
+    "qd_end": pl.Float64, "qdd_end": pl.Float64, "deviation_end": pl.Float64, "tolerance_end": pl.Float64,
+}
 SEGMENT_SCHEMA = {
     "source": pl.String, "method": pl.String, "segment": pl.Int32, "joint": pl.String, "joint_index": pl.Int32,
     "q_start": pl.Float64, "q_end": pl.Float64, "displacement": pl.Float64, "dsf": pl.Float64,
@@ -40,6 +51,7 @@ SEGMENT_SCHEMA = {
     "t_jerk": pl.Float64, "t_acc": pl.Float64, "t_cruise": pl.Float64,
     "profile_distance": pl.Float64, "peak_velocity": pl.Float64, "peak_acceleration": pl.Float64,
     **RUN_COLUMNS,
+    **CONTINUOUS_COLUMNS,
 }
 PROFILE_COLUMNS = {
     "distance": "profile_distance", "jerk": "planned_jerk", "t_jerk": "t_jerk", "t_acc": "t_acc",
@@ -88,6 +100,8 @@ def run_parameters(robot: Robot, config: str | None, accel: str) -> dict[str, An
 
 def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
     """One row per segment and joint: displacements, limits, scale factors, the exact profile and `run`'s parameters."""
+    if isinstance(traj, ContinuousTrajectory):
+        return continuous_segments_frame(traj, source, run)
     n_s, n_j = traj.dsf.shape
     names = np.array(traj.joint_names, dtype=object)
 
@@ -120,11 +134,14 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     }
     data.update({col: per_segment(getattr(p, field)) for field, col in PROFILE_COLUMNS.items()})
     data.update({col: [(run or {}).get(col)] * (n_s * n_j) for col in RUN_COLUMNS})
+    data.update({col: [None] * (n_s * n_j) for col in CONTINUOUS_COLUMNS})
     return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
 
 
-def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory:
+def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTrajectory:
     """Rebuild the exact trajectory of one (source, method) from its segments rows."""
+    if frame.height and frame["blend"][0] is not None:
+        return continuous_from_segments(frame)
     frame = frame.sort("segment", "joint_index")
     n_j = int(frame["joint_index"].max()) + 1
     n_s = frame.height // n_j
@@ -154,6 +171,61 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory:
     )
 
 
+def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+    """The segments rows of a continuous trajectory: the point-to-point columns that apply, and its own."""
+    n_s, n_j = traj.n_segments, len(traj.joint_names)
+    rows = n_s * n_j
+    m, passing = traj.motions, traj.passing
+    data: dict[str, Any] = {col: [None] * rows for col in SEGMENT_SCHEMA}
+    data.update({
+        "source": [source] * rows, "method": [traj.method] * rows,
+        "segment": np.repeat(np.arange(n_s), n_j).astype(np.int32),
+        "joint": np.tile(np.array(traj.joint_names, dtype=object), n_s),
+        "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
+        "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
+        "displacement": traj.displacement.ravel(),
+        "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
+        "j_limit": traj.limits.jerk.ravel(),
+        "start_time": np.repeat(traj.start_times, n_j), "duration": np.repeat(traj.durations, n_j),
+        "blend": [traj.blend] * rows,
+        "motion_start": np.repeat(m.start, n_j), "motion_duration": np.repeat(m.duration, n_j),
+        "motion_qd0": m.v0.ravel(), "motion_qdd0": m.a0.ravel(),
+        "phase_durations": m.t.reshape(rows, -1).tolist(), "phase_jerks": m.j.reshape(rows, -1).tolist(),
+        "qd_end": passing.qd[1:].ravel(), "qdd_end": passing.qdd[1:].ravel(),
+        "deviation_end": traj.deviation[1:].ravel(), "tolerance_end": traj.tolerance[1:].ravel(),
+    })
+    data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
+    return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
+
+
+def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
+    """Rebuild the exact continuous trajectory of one (source, method) from its segments rows."""
+    frame = frame.sort("segment", "joint_index")
+    n_j = int(frame["joint_index"].max()) + 1
+    n_s = frame.height // n_j
+    first = frame.filter(pl.col("joint_index") == 0)
+
+    def grid(col: str) -> np.ndarray:
+        return frame[col].to_numpy().reshape(n_s, n_j)
+
+    def phases(col: str) -> np.ndarray:
+        return np.array(frame[col].to_list(), float).reshape(n_s, n_j, -1)
+
+    start, duration = first["motion_start"].to_numpy(), first["motion_duration"].to_numpy()
+    motions = Motions(start, duration, grid("q_start"), grid("motion_qd0"), grid("motion_qdd0"),
+                      phases("phase_durations"), phases("phase_jerks"))
+    return ContinuousTrajectory(
+        joint_names=tuple(frame["joint"][:n_j].to_list()),
+        waypoints=np.vstack([grid("q_start"), grid("q_end")[-1:]]),
+        limits=SegmentLimits(grid("v_limit"), grid("a_limit"), grid("j_limit")),
+        blend=str(first["blend"][0]),
+        motions=motions,
+        waypoint_times=np.concatenate([first["start_time"].to_numpy(), motions.end[-1:]]),
+        tolerance=np.vstack([np.zeros((1, n_j)), grid("tolerance_end")]),
+        method=str(first["method"][0]),
+    )
+
+
 def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | None = None) -> None:
     """Write parquet (with optional key-value `metadata`) under a temporary name in the same folder, fsync, rename."""
     path = Path(path)
@@ -166,6 +238,21 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+# Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
+RUNS_SCHEMA = {
+    "source": pl.String, "method": pl.String, "status": pl.String, "error": pl.String, "verified": pl.Boolean,
+    "content_hash": pl.String, "n_segments": pl.Int32, "total_time": pl.Float64,
+    "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
+    "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
+    "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
+}
+
+
+def runs_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
+    """The runs table from one dict per input and method (keys it lacks are null, others are ignored)."""
+    return pl.DataFrame([{col: row.get(col) for col in RUNS_SCHEMA} for row in rows], schema=RUNS_SCHEMA)
 
 
 # Verification (verify.py): for every trajectory, segment, joint and quantity, the worst sample.
@@ -197,18 +284,3 @@ def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) ->
     }
     data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
     return pl.DataFrame(data, schema=VERIFY_SCHEMA)
-
-
-# Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
-RUNS_SCHEMA = {
-    "source": pl.String, "method": pl.String, "status": pl.String, "error": pl.String, "verified": pl.Boolean,
-    "content_hash": pl.String, "n_segments": pl.Int32, "total_time": pl.Float64,
-    "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
-    "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
-    "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
-}
-
-
-def runs_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
-    """The runs table from one dict per input and method (keys it lacks are null, others are ignored)."""
-    return pl.DataFrame([{col: row.get(col) for col in RUNS_SCHEMA} for row in rows], schema=RUNS_SCHEMA)
