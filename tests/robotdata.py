@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from conftest import ROOT
-
+ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ROOT / "tests" / "data" / "robots"
+TABLE6 = ROOT / "jobs" / "table6.csv"
 BUNDLED = ("puma560", "ur5e")
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from ptp_tui.errors import PtpError
 from ptp_tui.robot import load_robot
-from robotdata import BUNDLED, ROBOTS, variant
+from robotdata import BUNDLED, ROBOTS, ROOT, TABLE6, variant
 
 
 @pytest.mark.parametrize("name", BUNDLED)
@@ -90,7 +90,6 @@ def test_broken_folder_on_the_command_line_is_one_red_line(tmp_path, folder):
 
 
 def test_readme_table6_times_on_the_real_robots():
-    from conftest import ROOT, TABLE6
     from ptp_tui.api import plan_robot
     from ptp_tui.waypoints import read_waypoints
 
