@@ -141,6 +141,10 @@ def plan(
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
     safe = guarded(2, lambda: make_torque_safe(bot, trajs, config, accel, rate)) if torque_safe else []
     trajs = [s.trajectory for s in safe] or trajs
+    if out is not None and rate > 0:  # a rate too high for the motion fails now, not after verification
+        from ptp_tui.results import check_sample_rows
+
+        guarded(2, lambda: [check_sample_rows(t, rate, str(waypoints)) for t in trajs])
     reports = guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate)) if verify else []
     if out is not None:
         from ptp_tui.results import run_parameters  # polars loads only when writing
@@ -174,7 +178,7 @@ def write_plan(
     `reports` of every trajectory (a samples or verify.parquet of an earlier run that this one lacks is removed)."""
     import polars as pl
 
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_atomic
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
 
     if out.exists() and not out.is_dir():
         raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
@@ -184,11 +188,10 @@ def write_plan(
         "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
+        write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
         for name, frame in frames.items():
             if frame is None:
                 (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
-            else:
-                write_atomic(frame, out / name)
     except OSError as exc:
         raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
 

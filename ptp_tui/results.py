@@ -64,14 +64,19 @@ PROFILE_COLUMNS = {
 MAX_SAMPLE_ROWS = 10_000_000
 
 
-def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
-    """Long-format samples at `rate` Hz plus every phase boundary and waypoint time."""
+def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
+    """Refuse, before any time is spent on it, a samples table of more than MAX_SAMPLE_ROWS rows."""
     rows = (traj.total_time * rate + 1) * len(traj.joint_names)
     if rows > MAX_SAMPLE_ROWS:
         raise PtpError(
             f"{source}: {traj.total_time:.6g} s sampled at {rate:g} Hz is {rows:.3g} rows, more than {MAX_SAMPLE_ROWS:.0e}; "
             "lower the sample rate, or use 0 (segments.parquet holds the exact trajectory)"
         )
+
+
+def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
+    """Long-format samples at `rate` Hz plus every phase boundary and waypoint time."""
+    check_sample_rows(traj, rate, source)
     t = traj.sample_times(rate)
     state = traj.evaluate(t)
     n_t, n_j = state.q.shape
@@ -228,16 +233,24 @@ def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
 
 def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | None = None) -> None:
     """Write parquet (with optional key-value `metadata`) under a temporary name in the same folder, fsync, rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    write_all_atomic({Path(path): frame}, metadata)
+
+
+def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None) -> None:
+    """Replace several parquet files together: each is written and synced under a temporary name in its folder
+    before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix."""
+    tmps = {Path(path): Path(path).with_name(f".{Path(path).name}.{os.getpid()}.tmp") for path in frames}
     try:
-        frame.write_parquet(tmp, metadata=metadata)
-        with open(tmp, "rb") as handle:
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
+        for frame, tmp in zip(frames.values(), tmps.values()):
+            tmp.parent.mkdir(parents=True, exist_ok=True)
+            frame.write_parquet(tmp, metadata=metadata)
+            with open(tmp, "rb") as handle:
+                os.fsync(handle.fileno())
+        for path, tmp in tmps.items():
+            os.replace(tmp, path)
     finally:
-        tmp.unlink(missing_ok=True)
+        for tmp in tmps.values():
+            tmp.unlink(missing_ok=True)
 
 
 # Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
