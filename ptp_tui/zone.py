@@ -129,7 +129,7 @@ def corner(
     for o in overlaps[fits]:
         state = blend_state(rest, k, o, o * fractions)
         miss = np.abs(state.q - rest.p0[k])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ratio = np.where(miss == 0.0, 0.0, miss / allowed).max(axis=1)
         best = int(np.argmin(ratio))
         if ratio[best] <= 1.0 and (accept is None or accept(state)):
