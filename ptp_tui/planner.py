@@ -95,8 +95,12 @@ class Trajectory:
 
     @property
     def limiting_joints(self) -> np.ndarray:
-        """Per segment, the joint whose velocity, acceleration and jerk limit bounds the plan, (n_seg, 3)."""
-        return np.stack([self.vsf.argmin(axis=1), self.asf.argmin(axis=1), self.jsf.argmin(axis=1)], axis=1)
+        """Per segment, the joint whose velocity, acceleration and jerk limit bounds the plan, (n_seg, 3).
+
+        Where no joint scales a quantity down (factor 1), the max-displacement joint's own limit binds.
+        """
+        factors = (self.vsf, self.asf, self.jsf)
+        return np.stack([np.where(f.min(axis=1) < 1.0, f.argmin(axis=1), self.max_joint) for f in factors], axis=1)
 
     def phase_times(self) -> np.ndarray:
         """Absolute times of every phase boundary of every segment, sorted, unique."""

@@ -43,7 +43,7 @@ def test_plan_json_matches_the_library(table6):
     assert data["comparison"]["total_ratio"]["reference"] == pytest.approx(
         table6["reference"].total_time / table6["proposed"].total_time, rel=1e-15
     )
-    assert proposed["segments"][0]["limited_by"] == {"v": "J1", "a": "J2", "j": "J2"}
+    assert proposed["segments"][0]["limited_by"] == {"v": "J5", "a": "J2", "j": "J2"}
 
 
 def test_plan_writes_parquet_that_reads_back_exactly(tmp_path, table6):

@@ -108,7 +108,7 @@ def test_scale_factors_by_hand_on_table6_segment1(paper6):
     assert traj.vsf[0, 1] == 1.0  # 3.14 * 0.666 < 3.14: no velocity scaling
     assert traj.planned.acceleration[0, 0] == pytest.approx(655.73 * asf_j2, rel=1e-12)
     assert traj.planned.jerk[0, 0] == pytest.approx(6557.30 * 56.90 / (6557.30 * 2.09 / 3.14), rel=1e-12)
-    assert tuple(traj.limiting_joints[0]) == (0, 1, 1)
+    assert tuple(traj.limiting_joints[0]) == (4, 1, 1)  # J5 on its own velocity limit, J2 on a and j
 
 
 def test_reference_plans_on_the_smallest_limits(paper6):
