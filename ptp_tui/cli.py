@@ -266,11 +266,15 @@ def verify_command(
     robot: Annotated[
         str | None, typer.Option("--robot", "-r", help="Robot to check against. [default: the one the results record]")
     ] = None,
-    write: Annotated[bool, typer.Option("--write", help="(Re)write OUT_DIR/verify.parquet with these results.")] = False,
+    write: Annotated[
+        bool, typer.Option("--write", help="(Re)write OUT_DIR/verify*.parquet, one beside each segments*.parquet.")
+    ] = False,
     brief: Annotated[bool, typer.Option("--brief", help="One verdict per trajectory, not a table per joint.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the reports as JSON on stdout.")] = False,
 ) -> None:
-    """Re-check written results without re-planning: every limit and joint torque (exit 1 if any fails)."""
+    """Re-check written results without re-planning: every limit and joint torque (exit 1 if any fails).
+
+    Reads every segments*.parquet (and samples*.parquet) in OUT_DIR, so batch outputs work too."""
     from ptp_tui.recheck import recheck
 
     if not out_dir.is_dir():
@@ -292,11 +296,19 @@ def verify_command(
 
         for r in results:
             typer.echo((format_verdict if brief else format_report)(r.report, r.source), nl=False)
-            typer.echo(format_samples(r.sample_error, r.sample_time), nl=False)
+            typer.echo(format_samples(r.sample_error, r.sample_time, f"samples{r.part}.parquet"), nl=False)
+    passed = sum(r.ok for r in results)
+    if not as_json and len(results) > 1:
+        typer.echo(f"{len(results)} trajectories: {passed} passed, {len(results) - passed} failed")
+    failed = [(r.report.violations()[0], r) for r in results if not r.report.ok]
+    if failed:
+        from ptp_tui.verify_text import format_violation
+
+        worst, r = max(failed, key=lambda pair: pair[0].utilisation)
+        fail(f"{r.source} ({r.method}): verification failed: {format_violation(worst)}", 1)
     for r in results:
-        exit_if_failed([r.report], r.source)
         if not r.samples_ok:
-            fail(f"{out_dir / 'samples.parquet'}: {r.source} ({r.method}) is not the trajectory of segments.parquet", 1)
+            fail(f"{out_dir / f'samples{r.part}.parquet'}: {r.source} ({r.method}) is not the trajectory of its segments", 1)
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
@@ -305,9 +317,12 @@ def write_rechecks(results: list, out_dir: Path) -> None:
 
     from ptp_tui.results import run_parameters, verify_frame, write_atomic
 
-    frames = [verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)) for r in results]
+    parts: dict[str, list] = {}
+    for r in results:
+        parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
     try:
-        write_atomic(pl.concat(frames), out_dir / "verify.parquet")
+        for part, frames in parts.items():
+            write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
     except OSError as exc:
         raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
 

@@ -1,10 +1,12 @@
 """Re-verify written results without re-planning (`ptp verify OUT_DIR`).
 
-Each (source, method) trajectory is rebuilt exactly from segments.parquet, its robot
-loaded from the run parameters recorded there (or the one given), and verified at
-its own samples' times as well as densely. Where samples.parquet exists, its values
-must also be the trajectory's at those times, so the samples a user reads are the
-motion that was verified.
+A results folder holds `segments<part>.parquet` files (the part is empty for `ptp plan
+--out`, `-<input>` for each input of `ptp batch`), each with `samples<part>.parquet` and
+`verify<part>.parquet` beside it. Each (source, method) trajectory is rebuilt exactly from
+its segments, its robot loaded from the run parameters recorded there (or the one
+given), and verified at its own samples' times as well as densely. Where samples exist,
+their values must also be the trajectory's at those times, so the samples a user reads
+are the motion that was verified.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ STATE_COLUMNS = ("q", "qd", "qdd", "qddd")
 class Recheck:
     """The verification of one written trajectory, and how far its written samples are from it."""
 
+    part: str  # the file name part after "segments" and before ".parquet"
     source: str
     method: str
     robot: Robot
@@ -47,9 +50,18 @@ class Recheck:
 
 def recheck(out_dir: Path, robot: str | None = None) -> list[Recheck]:
     """Verify every trajectory written in `out_dir`; `robot` (name or folder) overrides the recorded one."""
-    segments = _read(out_dir / "segments.parquet", required=True)
-    samples = _read(out_dir / "samples.parquet", required=False)
+    files = sorted(out_dir.glob("segments*.parquet"))
+    if not files:
+        raise PtpError(f"{out_dir}: no segments*.parquet; `ptp verify` reads a folder `ptp plan --out` or `ptp batch` wrote")
     robots: dict[tuple, Robot] = {}
+    return [r for f in files for r in _recheck_part(out_dir, f.name[len("segments"):-len(".parquet")], robot, robots)]
+
+
+def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tuple, Robot]) -> list[Recheck]:
+    """The trajectories of one segments part, with the samples of the same part."""
+    segments = _read(out_dir / f"segments{part}.parquet")
+    samples_path = out_dir / f"samples{part}.parquet"
+    samples = _read(samples_path) if samples_path.is_file() else None
     results = []
     for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
         run = frame.row(0, named=True)
@@ -64,15 +76,11 @@ def recheck(out_dir: Path, robot: str | None = None) -> list[Recheck]:
         config = run.get("config") if not bot.has_dynamics else None
         report = verify_plan(bot, traj, config, accel, times=times)
         error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
-        results.append(Recheck(str(source), str(method), bot, config, accel, report, error, when))
+        results.append(Recheck(part, str(source), str(method), bot, config, accel, report, error, when))
     return results
 
 
-def _read(path: Path, required: bool) -> pl.DataFrame | None:
-    if not path.is_file():
-        if required:
-            raise PtpError(f"{path}: no such file; `ptp verify` reads the folder `ptp plan --out` or `ptp batch` wrote")
-        return None
+def _read(path: Path) -> pl.DataFrame:
     try:
         return pl.read_parquet(path)
     except (OSError, pl.exceptions.PolarsError) as exc:

@@ -83,10 +83,10 @@ def format_torque_safe(result: TorqueSafePlan, source: str) -> str:
     )
 
 
-def format_samples(error: float | None, time: float | None) -> str:
-    """Whether the written samples are the verified trajectory (largest relative difference)."""
+def format_samples(error: float | None, time: float | None, name: str = "samples.parquet") -> str:
+    """Whether the written samples (file `name`) are the verified trajectory (largest relative difference)."""
     if error is None:
         return "samples: none written\n"
     if error <= TOLERANCE:
-        return f"samples.parquet holds this trajectory (largest relative difference {error:.2e})\n"
-    return f"samples.parquet DIFFERS from this trajectory: relative difference {error:.3g} at t = {time:.6f} s\n"
+        return f"{name} holds this trajectory (largest relative difference {error:.2e})\n"
+    return f"{name} DIFFERS from this trajectory: relative difference {error:.3g} at t = {time:.6f} s\n"

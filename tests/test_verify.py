@@ -357,11 +357,27 @@ def test_verify_command_finds_tampered_results(tmp_path):
     assert {"jerk", "acceleration"} <= {v["quantity"] for v in found}
 
 
+def test_verify_command_reads_every_part_of_a_batch_folder(puma_file, tmp_path):
+    batch = tmp_path / "batch"
+    batch.mkdir()
+    for part, args in (("-a", [str(TABLE6), "-r", "paper6"]), ("-b", [str(puma_file), "-r", "puma560", "--no-verify"])):
+        runner.invoke(app, ["plan", *args, "-o", str(tmp_path / part)])
+        for table in ("segments", "samples"):
+            (tmp_path / part / f"{table}.parquet").rename(batch / f"{table}{part}.parquet")
+    result = runner.invoke(app, ["verify", str(batch), "--brief", "--write"])
+    assert result.exit_code == 1, result.output
+    assert "samples-a.parquet holds this trajectory" in result.output and "samples-b.parquet holds" in result.output
+    assert "2 trajectories: 1 passed, 1 failed" in result.output
+    assert "puma.csv (proposed): verification failed: torque of joint j1" in result.output.splitlines()[-1]
+    assert pl.read_parquet(batch / "verify-a.parquet")["passed"].all()
+    assert not pl.read_parquet(batch / "verify-b.parquet")["passed"].all()
+
+
 def test_verify_command_errors(tmp_path):
     result = runner.invoke(app, ["verify", str(tmp_path / "nowhere")])
     assert result.exit_code == 2 and "no such folder" in result.output
     result = runner.invoke(app, ["verify", str(tmp_path)])
-    assert result.exit_code == 2 and "segments.parquet: no such file" in result.output
+    assert result.exit_code == 2 and "no segments*.parquet" in result.output
 
 
 def test_verify_runs_as_a_real_process(tmp_path):
