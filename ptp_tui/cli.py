@@ -498,15 +498,18 @@ def tui(
         list[str] | None, typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.")
     ] = None,
     accel: AccelOpt = "paper",
+    blend: BlendOpt = "through",
+    tolerance: ToleranceOpt = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
 ) -> None:
     """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
-    from ptp_tui.planner import METHODS
+    from ptp_tui.api import METHODS
     from ptp_tui.robot import load_robot
     from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
     from ptp_tui.waypoints import read_waypoints
 
     methods = tuple(check_methods(method or list(METHODS)))
+    zone = check_blend(list(methods), blend, tolerance)
     if path is not None and not path.exists():
         fail(f"{path}: no such results folder or waypoint file", 1)
     session = Session()
@@ -520,7 +523,7 @@ def tui(
         source = EXAMPLE if path is None else path
         bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
         points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees))
-        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel))
+        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel, blend, zone))
     from ptp_tui.tui.app import PtpApp
 
     PtpApp(session).run()

@@ -51,7 +51,7 @@ def on_puma(puma) -> Session:
 def test_example_plans_every_method_like_the_library(paper6):
     session = example()
     points = read_waypoints(TABLE6, paper6.joint_names, paper6.position_limits).positions
-    assert [r.method for r in session.runs] == ["proposed", "reference"]
+    assert [r.method for r in session.runs] == ["proposed", "reference", "continuous"]
     for run in session.runs:
         expected = plan_robot(paper6, points, run.method, "C")
         np.testing.assert_array_equal(run.trajectory.durations, expected.durations)
@@ -130,11 +130,25 @@ def test_save_into_a_file_is_an_error(tmp_path):
 def test_comparison_plans_the_other_methods_with_the_runs_settings(paper6):
     session = example()
     session.change(0, config="B")
-    proposed, reference = session.comparison(0)
+    proposed, reference, continuous = session.comparison(0)
     assert proposed is session.runs[0]
-    expected = plan_robot(paper6, proposed.trajectory.waypoints, "reference", "B")
-    np.testing.assert_array_equal(reference.trajectory.durations, expected.durations)
-    assert reference.trajectory.total_time > proposed.trajectory.total_time
+    for run in (reference, continuous):
+        expected = plan_robot(paper6, proposed.trajectory.waypoints, run.method, "B")
+        np.testing.assert_array_equal(run.trajectory.durations, expected.durations)
+    assert reference.trajectory.total_time > proposed.trajectory.total_time > continuous.trajectory.total_time
+
+
+def test_continuous_run_keeps_its_zone_through_whatif(paper6):
+    from ptp_tui.zone import Zone
+
+    session = Session()
+    zone = Zone(radians=(0.05,))
+    session.add_waypoints(TABLE6, paper6, "C", ("continuous",), blend="zone", zone=zone)
+    run = session.change(0, config="B")
+    assert run.blend == "zone" and run.zone is zone and run.trajectory.blend == "zone"
+    expected = plan_robot(paper6, run.trajectory.waypoints, "continuous", "B", blend="zone", zone=zone)
+    np.testing.assert_array_equal(run.trajectory.durations, expected.durations)
+    assert np.abs(run.trajectory.deviation).max() <= 0.05 + 1e-12
 
 
 def test_results_folder_with_nested_files_and_a_broken_one(tmp_path):
@@ -209,7 +223,7 @@ def test_app_opens_the_example_and_moves_through_runs_and_segments():
     session = example()
 
     async def steps(app, pilot):
-        assert app.query_one("#runs").row_count == 2
+        assert app.query_one("#runs").row_count == 3
         assert app.query_one("#segments").row_count == 8
         assert cell(app, "runs", 1, 4) == f"{session.runs[1].trajectory.total_time:.4f}"
         await pilot.press("down")  # runs table: the reference run
@@ -224,6 +238,23 @@ def test_app_opens_the_example_and_moves_through_runs_and_segments():
         assert app.current == 0 and app.segment == 2
         await pilot.press("tab", "down", "enter")  # segments table: next row, open its joints
         assert app.segment == 3 and app.query_one("TabbedContent").active == "joints-view"
+
+    drive(session, steps)
+
+
+def test_app_shows_a_continuous_run_by_its_passing_states():
+    session = example()
+
+    async def steps(app, pilot):
+        await pilot.press("right_curly_bracket", "right_curly_bracket")
+        run = app.run_now
+        assert run.method == "continuous"
+        headers = [str(c.label) for c in app.query_one("#segments").columns.values()]
+        assert "end |q'| rad/s" in headers and "VSF_o" not in headers
+        await pilot.press("right_square_bracket", "2")
+        joints = [str(c.label) for c in app.query_one("#joints").columns.values()]
+        assert joints[5:8] == ["end q'", "end q''", "end dev"]
+        assert cell(app, "joints", 0, 5) == f"{round(run.trajectory.passing.qd[2, 0], 3) + 0.0:.3f}"
 
     drive(session, steps)
 
@@ -313,14 +344,15 @@ def test_app_opens_more_results_and_shows_the_comparison(tmp_path):
         assert "no such" in str(app.screen.query_one("#prompt-error").render())
         app.screen.query_one("#prompt-path").value = str(tmp_path)
         await pilot.press("enter")
-        assert app.query_one("#runs").row_count == 3 and app.current == 2
+        assert app.query_one("#runs").row_count == 4 and app.current == 3
         assert app.run_now.config == "A"
         await pilot.press("4")
         compare = app.query_one("#compare")
         assert compare.row_count == 9
-        proposed, reference = app.session.comparison(2)
-        ratio = reference.trajectory.total_time / proposed.trajectory.total_time
-        assert cell(app, "compare", 8, 3) == f"{ratio:.3f}"
+        proposed, reference, continuous = app.session.comparison(3)
+        for column, run in ((4, reference), (5, continuous)):
+            ratio = run.trajectory.total_time / proposed.trajectory.total_time
+            assert cell(app, "compare", 8, column) == f"{ratio:.3f}"
 
     drive(example(), steps)
 

@@ -8,17 +8,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
 
 from ptp_tui.errors import PtpError
-from ptp_tui.planner import METHODS
+from ptp_tui.api import METHODS
 from ptp_tui.tui.plot import TrajectoryPlot, quantities
 from ptp_tui.tui.screens import HelpScreen, PathPrompt
 from ptp_tui.tui.session import Run, Session
-from ptp_tui.tui.tables import CompareTable, JointsTable, RunsTable, SegmentsTable, short_source
+from ptp_tui.tui.tables import CompareTable, JointsTable, RunsTable, SegmentsTable, short_source, verdict
 from ptp_tui.tui.whatif import WhatIfPanel
 
 VIEWS = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
@@ -128,8 +129,12 @@ class PtpApp(App[None]):
         traj = run.trajectory
         k = self.segment
         self.query_one("#context", Static).update(
-            f"{short_source(run.source)} · {run.method}{' (what-if)' if run.original else ''} · "
-            f"segment {k + 1}/{traj.n_segments}: {traj.durations[k]:.4f} s · total {traj.total_time:.4f} s"
+            Text.assemble(
+                f"{short_source(run.source)} · {run.method}{' (what-if)' if run.original else ''} · "
+                f"{traj.total_time:.4f} s · ",
+                *verdict(run),
+                f"segment {k + 1}/{traj.n_segments}: {traj.durations[k]:.4f} s",
+            )
         )
         self.query_one(SegmentsTable).move_to(k)
         for table in self.query(JointsTable):
@@ -243,7 +248,9 @@ class PtpApp(App[None]):
             run = self.run_now
             if run.robot is None:
                 raise PtpError(f"{path}: no robot to plan it on ({run.note}); start with `ptp tui {path} --robot R`")
-            added = self.session.add_waypoints(path, run.robot, run.config, METHODS, run.accel)
+            added = self.session.add_waypoints(
+                path, run.robot, run.config, METHODS, run.accel, blend=run.blend, zone=run.zone
+            )
         self.current = before
         self.show_runs()
         return f"opened {len(added)} trajectories from {path}"

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ptp_tui.errors import PtpError
+from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.planner import Trajectory
 
 PATTERN = "segments*.parquet"
@@ -22,7 +23,7 @@ class Written:
     """One (source, method) trajectory read from a segments file, with the parameters it was planned with."""
 
     source: str
-    trajectory: Trajectory
+    trajectory: Trajectory | ContinuousTrajectory
     run: dict[str, Any]  # results.RUN_COLUMNS values, None where the file lacks them
     file: Path
 

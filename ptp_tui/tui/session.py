@@ -15,11 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from ptp_tui.api import plan_robot
+from ptp_tui.api import METHODS, plan_robot
+from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
-from ptp_tui.planner import METHODS, Trajectory
+from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
 from ptp_tui.verify import VerifyReport
+from ptp_tui.zone import Zone
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "jobs" / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"
@@ -30,10 +32,12 @@ class Run:
     """One trajectory on screen and what it was planned with (robot None: unknown, so no what-if)."""
 
     source: str
-    trajectory: Trajectory
+    trajectory: Trajectory | ContinuousTrajectory
     robot: Robot | None  # with the run's torque margin and acceleration time
     config: str | None  # tabulated robots' configuration
     accel: str  # acceleration mode of dynamic robots
+    blend: str = "through"  # how the continuous method passes waypoints
+    zone: Zone | None = None  # the tolerance of zone blending (None: through, or not known)
     original: Run | None = None  # the run as opened, when this one is a what-if change of it
     note: str = ""  # why the robot is unknown
 
@@ -42,14 +46,18 @@ class Run:
         return self.trajectory.method
 
     @property
+    def continuous(self) -> bool:
+        return isinstance(self.trajectory, ContinuousTrajectory)
+
+    @property
     def has_torque(self) -> bool:
         """Joint torques can be computed: the robot is known and has a dynamic model."""
         return self.robot is not None and self.robot.has_dynamics
 
     @cached_property
     def verification(self) -> VerifyReport | None:
-        """Every limit and the joint torques checked along the motion (robots with a dynamic model only)."""
-        if not self.has_torque:
+        """Every limit (and, with a dynamic model, the joint torques) checked along the motion; None without the robot."""
+        if self.robot is None:
             return None
         from ptp_tui.limits import segment_limits
         from ptp_tui.verify import verify
@@ -87,13 +95,15 @@ class Session:
         methods: tuple[str, ...] = METHODS,
         accel: str = "paper",
         degrees: bool = False,
+        blend: str = "through",
+        zone: Zone | None = None,
     ) -> list[Run]:
         """Read a waypoint file and plan it on `robot` with each method."""
         from ptp_tui.waypoints import read_waypoints
 
         bot = robot if isinstance(robot, Robot) else load_robot(robot)
         points = read_waypoints(path, bot.joint_names, bot.position_limits, degrees)
-        return self.add_plans(str(path), points.positions, bot, config, methods, accel)
+        return self.add_plans(str(path), points.positions, bot, config, methods, accel, blend, zone)
 
     def add_plans(
         self,
@@ -103,10 +113,15 @@ class Session:
         config: str | None = None,
         methods: tuple[str, ...] = METHODS,
         accel: str = "paper",
+        blend: str = "through",
+        zone: Zone | None = None,
     ) -> list[Run]:
         """Plan `positions` (n_points, n_joints, rad) on `robot` with each method and add the runs."""
         config = None if robot.has_dynamics else (config or robot.default_config)
-        runs = [Run(source, plan_robot(robot, positions, m, config, accel), robot, config, accel) for m in methods]
+        runs = [
+            Run(source, plan_robot(robot, positions, m, config, accel, blend, zone), robot, config, accel, blend, zone)
+            for m in methods
+        ]
         self.runs.extend(runs)
         return runs
 
@@ -126,7 +141,8 @@ class Session:
             if bot is not None and bot.joint_names != w.trajectory.joint_names:
                 theirs = ", ".join(w.trajectory.joint_names)
                 bot, note = None, f"robot {bot.name}'s joints ({', '.join(bot.joint_names)}) are not the results' ({theirs})"
-            runs.append(Run(w.source, w.trajectory, bot, w.run.get("config"), w.run.get("accel") or "paper", note=note))
+            blend = getattr(w.trajectory, "blend", "through")
+            runs.append(Run(w.source, w.trajectory, bot, w.run.get("config"), w.run.get("accel") or "paper", blend, note=note))
         self.runs.extend(runs)
         return runs
 
@@ -205,10 +221,15 @@ def replan(
         if time <= 0.0:
             raise PtpError(f"acceleration time must be positive (seconds), got {time:g}")
         bot = replace(bot, accel_time=time)
+    if method == "continuous" and run.blend == "zone" and run.zone is None:
+        raise PtpError(
+            f"{run.source}: written results keep the deviation allowed at each waypoint, not the zone tolerance; "
+            "to re-plan with zone blending, open the waypoint file with `ptp tui FILE --robot R --blend zone --tolerance T`"
+        )
     config = None if bot.has_dynamics else (config or run.config)
     accel = accel or run.accel
-    traj = plan_robot(bot, run.trajectory.waypoints, method, config, accel)
-    return Run(run.source, traj, bot, config, accel)
+    traj = plan_robot(bot, run.trajectory.waypoints, method, config, accel, run.blend, run.zone)
+    return Run(run.source, traj, bot, config, accel, run.blend, run.zone)
 
 
 def _number(what: str, value: Any) -> float:

@@ -1,11 +1,12 @@
-"""The data tables of the TUI: runs, segments of a run, joints of a segment, method comparison.
+"""The data tables of the TUI: runs, segments of a run, joints of a segment, method comparison, what-if.
 
-Each table only formats what a `Run` (or the library's summaries) already holds.
+Each table only formats what a `Run` (or the library's summaries) already holds. A
+point-to-point run shows its scale factors; a continuous run, which has none, shows
+how it passes each waypoint (velocity, acceleration, deviation) instead.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from rich.text import Text
@@ -30,12 +31,36 @@ def short_source(source: str) -> str:
 
 def number(value: float, digits: int = 4) -> Text:
     """A right-aligned number with `digits` decimals."""
-    return Text(f"{value + 0.0:.{digits}f}", justify="right")  # + 0.0: no "-0.0000"
+    return Text(f"{round(value, digits) + 0.0:.{digits}f}", justify="right")  # + 0.0: no "-0.0000"
 
 
-def factor(value: float) -> Text:
-    """A scale factor, highlighted when it is below 1 (the joint limits the plan)."""
+def factor(value: float | None) -> Text:
+    """A scale factor, highlighted when it is below 1 (the joint limits the plan); "-" where there is none."""
+    if value is None:
+        return Text("-", justify="right")
     return Text(f"{value:.3f}", style=BOUND if value < 1.0 else "", justify="right")
+
+
+def limit(value: float) -> Text:
+    """A limit with five significant digits (5.69, 4590, 45900), right-aligned."""
+    return Text(f"{value:.5g}", justify="right")
+
+
+def use(ratio: float) -> Text:
+    """A utilisation as a percentage, red above 100 %."""
+    return Text(f"{ratio:.0%}", style="bold red" if ratio > 1.0 else "", justify="right")
+
+
+def verdict(run: Run) -> tuple[tuple[str, str] | str, ...]:
+    """The verification of `run` in a few words: every limit holds, or the worst failure (nothing without a robot)."""
+    report = run.verification
+    if report is None:
+        return ()
+    if report.ok:
+        return (("verified", "green"), " · ")
+    worst = report.violations()[0]
+    text = f"FAILS {worst.quantity} {worst.joint} {worst.utilisation:.0%} in segment {worst.segment + 1}"
+    return ((text, "bold red"), " · ")
 
 
 class Table(DataTable):
@@ -44,6 +69,12 @@ class Table(DataTable):
     def __init__(self, *columns: str, id: str, classes: str | None = None) -> None:
         super().__init__(id=id, classes=classes, cursor_type="row", zebra_stripes=True)
         self.add_columns(*columns)
+
+    def set_columns(self, columns: tuple[str, ...]) -> None:
+        """Use these columns (rebuilt only when they differ from the present ones)."""
+        if tuple(str(c.label) for c in self.columns.values()) != columns:
+            self.clear(columns=True)
+            self.add_columns(*columns)
 
     def fill(self, rows: list[list], row: int = 0) -> None:
         """Replace every row and put the cursor on `row`, without posting highlight messages."""
@@ -60,7 +91,7 @@ class Table(DataTable):
 
 
 class RunsTable(Table):
-    """Every trajectory on screen: source, method, segments, total time, robot; * marks a what-if change."""
+    """Every trajectory on screen: source, method, segments, total time, robot; "was" marks a what-if change."""
 
     def __init__(self) -> None:
         super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
@@ -72,80 +103,95 @@ class RunsTable(Table):
 def _run_row(i: int, run: Run) -> list:
     traj = run.trajectory
     robot = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else "?"
+    method = run.method + (f" ({run.blend})" if run.continuous else "")
     changed = f"was {run.original.trajectory.total_time:.4f}" if run.original else ""
-    return [
-        i + 1, short_source(run.source), run.method, traj.n_segments, number(traj.total_time), robot, changed,
-    ]
+    return [i + 1, short_source(run.source), method, traj.n_segments, number(traj.total_time), robot, changed]
 
 
 class SegmentsTable(Table):
-    """One row per segment: timing, max-displacement joint, operational scale factors, limiting joints."""
+    """One row per segment: timing and either the max-displacement joint, operational scale factors and
+    limiting joints (point-to-point), or the fastest joint and largest deviation where it ends (continuous)."""
+
+    POINT_TO_POINT = (
+        "seg", "start s", "time s", "max", "disp rad", "VSF_o", "ASF_o", "JSF_o", "limited by",
+        "v rad/s", "a rad/s²", "j rad/s³",
+    )
+    CONTINUOUS = ("seg", "start s", "time s", "disp rad", "end |q'| rad/s", "joint", "end |dev| rad")
 
     def __init__(self) -> None:
-        super().__init__(
-            "seg", "start s", "time s", "max", "disp rad", "VSF_o", "ASF_o", "JSF_o", "limited by",
-            "v rad/s", "a rad/s²", "j rad/s³", id="segments",
-        )
+        super().__init__(*self.POINT_TO_POINT, id="segments")
 
     def show(self, run: Run, current: int) -> None:
-        rows = []
-        for s in segment_summary(run.trajectory):
-            limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
-            rows.append([
-                s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
-                number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
-                number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
-            ])
-        self.fill(rows, current)
+        self.set_columns(self.CONTINUOUS if run.continuous else self.POINT_TO_POINT)
+        row = _continuous_segment if run.continuous else _segment
+        self.fill([row(s) for s in segment_summary(run.trajectory)], current)
+
+
+def _segment(s: dict) -> list:
+    limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
+    return [
+        s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
+        number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
+        number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
+    ]
+
+
+def _continuous_segment(s: dict) -> list:
+    speeds = s["end_velocity"]
+    fastest = max(speeds, key=lambda j: abs(speeds[j]))
+    deviation = max(abs(d) for d in s["end_deviation"].values())
+    return [
+        s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), number(s["displacement"]),
+        number(abs(speeds[fastest]), 3), fastest if round(speeds[fastest], 3) else "-", number(deviation, 6),
+    ]
 
 
 class JointsTable(Table):
-    """One row per joint of the chosen segment: displacement, DSF, the limits planned against, the scale
-    factors, the peak torque over rated torque (robots with a dynamic model) and the positions."""
+    """One row per joint of the chosen segment: displacement, the limits planned against, then DSF and the
+    scale factors (point-to-point) or the passing velocity, acceleration and deviation at the segment's end
+    (continuous), the peak torque over rated torque (robots with a dynamic model) and the positions."""
 
-    COLUMNS = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
+    POINT_TO_POINT = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
+    CONTINUOUS = ("joint", "Δq rad", "v lim", "a lim", "j lim", "end q'", "end q''", "end dev")
     TORQUE = ("τ/rated",)
     POSITIONS = ("q0 rad", "q1 rad")
 
     def __init__(self, id: str, classes: str | None = None) -> None:
-        super().__init__(*self.COLUMNS, *self.POSITIONS, id=id, classes=classes)
+        super().__init__(*self.POINT_TO_POINT, *self.POSITIONS, id=id, classes=classes)
 
     def show(self, run: Run, segment: int) -> None:
         traj, k = run.trajectory, segment
         report = run.verification
-        columns = (*self.COLUMNS, *(self.TORQUE if report else ()), *self.POSITIONS)
-        if tuple(str(c.label) for c in self.columns.values()) != columns:
-            self.clear(columns=True)
-            self.add_columns(*columns)
+        torque = report is not None and "torque" in report.quantities
+        head = self.CONTINUOUS if run.continuous else self.POINT_TO_POINT
+        self.set_columns((*head, *(self.TORQUE if torque else ()), *self.POSITIONS))
         lim = traj.limits
         rows = []
         for i, name in enumerate(traj.joint_names):
-            torque = [] if report is None else [use(report.utilisation[report.row("torque"), k, i])]
-            rows.append([
-                Text(name, style=MAX_JOINT if i == traj.max_joint[k] else ""),
-                number(traj.displacement[k, i]), number(traj.dsf[k, i], 3),
-                limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), limit(lim.jerk[k, i]),
-                factor(traj.vsf[k, i]), factor(traj.asf[k, i]), factor(traj.jsf[k, i]), *torque,
-                number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i]),
-            ])
+            limits = [limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), limit(lim.jerk[k, i])]
+            if run.continuous:
+                end = traj.passing
+                middle = [
+                    number(traj.displacement[k, i]), *limits, number(end.qd[k + 1, i], 3),
+                    number(end.qdd[k + 1, i], 2), number(traj.deviation[k + 1, i], 6),
+                ]
+                label = Text(name)
+            else:
+                middle = [
+                    number(traj.displacement[k, i]), number(traj.dsf[k, i], 3), *limits,
+                    factor(traj.vsf[k, i]), factor(traj.asf[k, i]), factor(traj.jsf[k, i]),
+                ]
+                label = Text(name, style=MAX_JOINT if i == traj.max_joint[k] else "")
+            tau = [use(report.utilisation[report.row("torque"), k, i])] if torque else []
+            rows.append([label, *middle, *tau, number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i])])
         self.fill(rows, self.cursor_row)
-
-
-def limit(value: float) -> Text:
-    """A limit with five significant digits (5.69, 4590, 45900), right-aligned."""
-    return Text(f"{value:.5g}", justify="right")
-
-
-def use(ratio: float) -> Text:
-    """A utilisation as a percentage, red above 100 %."""
-    return Text(f"{ratio:.0%}", style="bold red" if ratio > 1.0 else "", justify="right")
 
 
 class CompareTable(Table):
     """Time per segment and in total of every method, and each one's ratio to the first (proposed)."""
 
     def __init__(self) -> None:
-        super().__init__(id="compare")  # columns depend on the methods compared: added in `show`
+        super().__init__(id="compare")  # columns depend on the methods compared: set in `show`
 
     def show(self, runs: list[Run], segment: int) -> None:
         summaries = [trajectory_summary(r.trajectory, r.source) for r in runs]
@@ -153,8 +199,7 @@ class CompareTable(Table):
         methods = table["methods"]
         first = methods[0]
         ratio_key = "ratio_to_" + first
-        self.clear(columns=True)
-        self.add_columns("seg", *(f"{m} s" for m in methods), *(f"{m}/{first}" for m in methods[1:]))
+        self.set_columns(("seg", *(f"{m} s" for m in methods), *(f"{m}/{first}" for m in methods[1:])))
 
         def row(label: object, times: dict[str, float], ratios: dict[str, float | None]) -> list:
             ratio_cells = [Text("-" if ratios[m] is None else f"{ratios[m]:.3f}", justify="right") for m in methods[1:]]
@@ -179,6 +224,6 @@ class WhatIfTable(Table):
             change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
             rows.append([
                 k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
-                factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]),
+                *(factor(s.get(key)) for key in ("vsf_o", "asf_o", "jsf_o")),
             ])
         self.fill(rows, self.cursor_row)

@@ -18,7 +18,7 @@ from textual.message import Message
 from textual.widgets import Button, Input, Label, Select, Static
 
 from ptp_tui.limits import ACCEL_MODES
-from ptp_tui.planner import METHODS
+from ptp_tui.api import METHODS
 from ptp_tui.tui.session import Run
 from ptp_tui.tui.tables import WhatIfTable, short_source
 
