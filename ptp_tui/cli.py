@@ -312,7 +312,7 @@ def verify_command(
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
-    """Write the reports of `ptp verify` as OUT_DIR/verify.parquet."""
+    """Write the reports of `ptp verify` as OUT_DIR/verify<part>.parquet, beside each segments<part>.parquet."""
     import polars as pl
 
     from ptp_tui.results import run_parameters, verify_frame, write_atomic
