@@ -498,7 +498,7 @@ def log_line(outcome: Outcome) -> str:
     if outcome.status == "error":
         return f"{head}: {outcome.error}"
     times = ", ".join(f"{r['method']} {r['total_time']:.4f} s" for r in outcome.rows)
-    when = f"planned in {outcome.seconds:.3f} s" if outcome.status == "ok" else "unchanged since its last success"
+    when = f"in {outcome.seconds:.3f} s" if outcome.status == "ok" else "unchanged since its last success"
     return f"{head}: {times} ({when})"
 
 
