@@ -27,7 +27,7 @@ import toppra
 import toppra.algorithm
 import toppra.constraint
 
-from benchlib import report
+from benchlib import UR5E_HIGH, UR5E_LOW, report
 from ptp_tui.limits import segment_limits, velocity_limits
 from ptp_tui.planner import plan
 from ptp_tui.robot import Robot, load_robot
@@ -35,10 +35,6 @@ from ptp_tui.torque_safe import torque_safe
 
 SEED = 5
 ROBOT = "ur5e"
-# Configurations drawn in these ranges (rad), as jobs/generate.py draws UR5e waypoints: the shoulder
-# lift keeps the upper arm above horizontal, the elbow stays off its stop.
-LOW = np.array([-np.pi, -np.pi, -0.9 * np.pi, -np.pi, -np.pi, -np.pi])
-HIGH = np.array([np.pi, 0.0, 0.9 * np.pi, np.pi, np.pi, np.pi])
 
 
 class StraightLine(toppra.interpolator.AbstractGeometricPath):
@@ -100,7 +96,7 @@ def main() -> None:
     if any(j.viscous_friction or j.coulomb_friction for j in robot.joints):
         raise SystemExit(f"{ROBOT} has friction, which this comparison does not give TOPP-RA")
     rng = np.random.default_rng(SEED)
-    waypoints = rng.uniform(LOW, HIGH, (args.segments + 1, 6))
+    waypoints = rng.uniform(UR5E_LOW, UR5E_HIGH, (args.segments + 1, 6))
 
     start = time.perf_counter()
     bound = np.array([toppra_time(robot, waypoints[k], waypoints[k + 1], args.grid) for k in range(args.segments)])

@@ -25,6 +25,10 @@ STEP = 3.0  # rad, largest step of one joint between two waypoints
 VELOCITY = (0.5, 6.0)  # rad/s
 ACCELERATION = (2.0, 30.0)  # rad/s^2
 ACCEL_TIME = (0.02, 0.2)  # s, jerk = acceleration / accel_time
+# UR5e configurations are drawn in these ranges (rad), as jobs/generate.py draws them: the shoulder
+# lift keeps the upper arm above horizontal, the elbow stays off its stop.
+UR5E_LOW = np.array([-np.pi, -np.pi, -0.9 * np.pi, -np.pi, -np.pi, -np.pi])
+UR5E_HIGH = np.array([np.pi, 0.0, 0.9 * np.pi, np.pi, np.pi, np.pi])
 PACKAGES = ("numpy", "ruckig", "toppra", "pin", "polars", "typer", "textual")
 
 
