@@ -28,7 +28,7 @@ def format_verdict(report: VerifyReport, source: str) -> str:
         used = ", ".join(
             f"{q} {w.utilisation:.3f}" + (f" ({w.joint}, segment {w.segment + 1})" if "torque" in q else "")
             for q in report.quantities
-            if q in HEADS and (w := report.worst(q)).utilisation > 0.0
+            if q in HEADS and (w := report.worst(q)).utilisation >= 5e-4  # what prints as 0.000 is left out
         )
         return f"verification passed: {where} ({report.n_samples} samples); highest use: {used}\n"
     found = report.violations()
