@@ -118,6 +118,8 @@ class PtpApp(App[None]):
         self.sub_title = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else ""
         if self.quantity not in quantities(run):
             self.quantity = "velocity"
+        if self.joint is not None and self.joint >= len(run.trajectory.joint_names):
+            self.joint = None
         self.query_one(SegmentsTable).show(run, self.segment)
         self.query_one(WhatIfPanel).show(run)
         self.refresh_bindings()

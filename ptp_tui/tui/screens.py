@@ -13,23 +13,17 @@ from textual.widgets import Input, Label, Markdown, Static
 from ptp_tui.errors import PtpError
 
 HELP = """\
-# ptp_tui: keys
+# Keys
 
-| key | what it does |
-|---|---|
-| `1` to `5` | views: Browse, Joints, Plot, Compare, What-if |
-| `[` `]` | previous / next segment |
-| `{` `}` | previous / next trajectory |
-| `p` `v` `a` `k` | plot position, velocity, acceleration, jerk |
-| `t` | plot joint torque (robots with a dynamic model) |
-| `j` `J` | plot the next / previous joint, or all joints |
-| `w` | what-if: change method, configuration, acceleration mode, torque margin, accel time (`enter` applies a number, `up` `down` step it) |
-| `r` | undo the what-if changes of the trajectory |
-| `s` | save the trajectory (segments.parquet, samples.parquet) into a folder |
-| `o` | open a results folder, or a waypoint file planned on the current robot |
-| `tab` | move between the tables and fields of a view |
-| `?` | this help; `escape` closes it |
-| `q` | quit |
+- `1` to `5`: the views Browse, Joints, Plot, Compare, What-if
+- `[` `]`: previous / next segment; `{` `}`: previous / next trajectory
+- `p` `v` `a` `k`: plot position, velocity, acceleration, jerk; `t`: joint torque (dynamic model)
+- `j` `J`: plot the next / previous joint, then all joints again
+- `w`: what-if (method, configuration, acceleration mode, torque margin, accel time); in its number
+  fields `enter` applies, `up` `down` step; `r` undoes every what-if change of the trajectory
+- `s`: save the trajectory into a folder (segments.parquet, samples.parquet, verify.parquet)
+- `o`: open a results folder, or a waypoint file planned on the current robot
+- `tab`: next table or field of a view; `?`: this help (`escape` closes it); `q`: quit
 
 # What the columns mean
 
@@ -44,8 +38,14 @@ HELP = """\
   actually reaches.
 - **v lim, a lim, j lim**: the limits the method planned against in that segment (the
   reference method uses the smallest limit of all joints, Section VII).
+- **τ/rated**: the largest joint torque of the segment (inverse dynamics with friction) over the
+  rated torque, for robots with a dynamic model; red above 100 %.
+- **end q', end q'', end dev** (continuous method): the velocity, acceleration and deviation
+  with which the motion passes the waypoint that ends the segment.
+- The line under the title: the trajectory, its total time, its verification (every limit and,
+  with a dynamic model, every torque checked along the whole motion) and the chosen segment.
 - The plot marks the chosen segment between two vertical lines; dotted lines are the limits.
-- A trajectory marked `*` carries what-if changes; "was" gives its time as opened.
+- "was" in the trajectory list: the run carries what-if changes; its time as opened.
 """
 
 
