@@ -400,6 +400,8 @@ def batch(
     config: ConfigOpt = None,
     method: MethodOpt = None,
     accel: Annotated[str | None, typer.Option("--accel", help="paper or coupled. [default: paper]")] = None,
+    blend: Annotated[str | None, typer.Option("--blend", help="Continuous method: through or zone. [default: through]")] = None,
+    tolerance: Annotated[str | None, typer.Option("--tolerance", help="Zone blending: 0.01, 0.01,0.02,... or 10%.")] = None,
     rate: Annotated[float | None, typer.Option("--rate", help="Samples per second (0: none). [default: 0]")] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="The files' angles are in degrees.")] = False,
     verify: Annotated[
@@ -416,7 +418,8 @@ def batch(
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
-    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, rate, degrees, verify, out))
+    zone = (blend, tolerance)
+    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, zone, rate, degrees, verify, out))
     ready = guarded(2, lambda: prepare(job))
     typer.echo(
         f"{stamp()} job {job.name}: {len(ready.inputs)} inputs, {', '.join(job.methods)}, "
@@ -430,8 +433,8 @@ def batch(
 
 
 def batch_job(
-    targets: list[str], robot: str | None, config: str | None, method: list[str] | None,
-    accel: str | None, rate: float | None, degrees: bool, verify: bool | None, out: Path | None,
+    targets: list[str], robot: str | None, config: str | None, method: list[str] | None, accel: str | None,
+    zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, out: Path | None,
 ) -> Any:
     """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags."""
     from ptp_tui.jobs import direct_job, read_job
@@ -441,8 +444,8 @@ def batch_job(
         raise PtpError(f"ptp batch: give one job file alone (got {', '.join(targets)})")
     if jobs:
         flags = {
-            "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--rate": rate,
-            "--verify/--no-verify": verify, "--out": out,
+            "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--blend": zone[0],
+            "--tolerance": zone[1], "--rate": rate, "--verify/--no-verify": verify, "--out": out,
         }
         given = [flag for flag, value in {**flags, "--degrees": degrees or None}.items() if value is not None]
         if given:
@@ -452,7 +455,7 @@ def batch_job(
         raise PtpError("ptp batch: waypoint files need --robot (or give a job file, JOB.toml)")
     return direct_job(
         targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
-        verify is not False,
+        verify is not False, zone[0] or "through", zone[1],
     )
 
 

@@ -10,9 +10,10 @@ glob reads it (`segments*.parquet`, also the name `ptp plan --out` writes):
     runs.parquet              one row per input and method of the latest run (results.RUNS_SCHEMA)
     .lock                     held with flock while a run is going
 
-Every file appears atomically. An input's segments part is written last and carries, in
-its parquet metadata, the content hash it was planned from: it is the mark that the input
-is done, so a run killed at any moment loses at most the inputs it was working on.
+Every file appears atomically. An input's parts are written together, its segments part
+renamed into place last; it carries, in its parquet metadata, the content hash the input was
+planned from: it is the mark that the input is done, so a run killed at any moment loses at
+most the inputs it was working on.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ from typing import Any
 from ptp_tui.errors import PtpError
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
-JOB_KEYS = {*REQUIRED_KEYS, "config", "methods", "accel", "rate", "verify", "degrees"}
+JOB_KEYS = {*REQUIRED_KEYS, "config", "methods", "accel", "blend", "tolerance", "rate", "verify", "degrees"}
 # Per-input tables, in the order they are written: segments last, as the mark of a finished input.
 TABLES = ("samples", "verify", "segments")
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
@@ -48,7 +49,7 @@ LOCK = ".lock"
 
 def available_methods() -> tuple[str, ...]:
     """Every planning method a job may name: the one place where methods are looked up."""
-    from ptp_tui.planner import METHODS
+    from ptp_tui.api import METHODS
 
     return tuple(METHODS)
 
@@ -65,6 +66,8 @@ class Job:
     config: str | None = None
     methods: tuple[str, ...] = ("proposed",)
     accel: str = "paper"
+    blend: str = "through"  # continuous method: pass waypoints exactly (through) or within a zone
+    tolerance: str | None = None  # zone blending: as `ptp plan --tolerance` (0.01, 0.01,0.02,..., 10%)
     rate: float = 0.0
     verify: bool = True
     degrees: bool = False
@@ -101,6 +104,8 @@ def read_job(path: str | Path) -> Job:
         config=_text(path, "config", raw["config"]) if "config" in raw else None,
         methods=_texts(path, "methods", raw.get("methods", ["proposed"])),
         accel=_text(path, "accel", raw.get("accel", "paper")),
+        blend=_text(path, "blend", raw.get("blend", "through")),
+        tolerance=_tolerance(path, raw["tolerance"]) if "tolerance" in raw else None,
         rate=_rate(path, raw.get("rate", 0.0)),
         verify=_flag(path, "verify", raw.get("verify", True)),
         degrees=_flag(path, "degrees", raw.get("degrees", False)),
@@ -120,7 +125,27 @@ def check_job(where: str | Path, **values: Any) -> Job:
         raise PtpError(f"{where}: accel {job.accel!r} is unknown; expected one of {', '.join(ACCEL_MODES)}")
     if not job.inputs:
         raise PtpError(f"{where}: no inputs; give waypoint files or globs")
+    job_zone(where, job)
     return job
+
+
+def job_zone(where: str | Path, job: Job) -> Any:
+    """The job's zone for zone blending (None for through), checking blend and tolerance as `ptp plan` does."""
+    from ptp_tui.continuous import BLENDS
+    from ptp_tui.zone import parse_zone
+
+    if job.blend not in BLENDS:
+        raise PtpError(f"{where}: blend {job.blend!r} is unknown; expected one of {', '.join(BLENDS)}")
+    if (job.blend != "through" or job.tolerance is not None) and "continuous" not in job.methods:
+        raise PtpError(f"{where}: blend and tolerance apply to the continuous method; add it to methods")
+    if job.blend == "zone" and job.tolerance is None:
+        raise PtpError(f"{where}: blend zone needs a tolerance: rad (0.01), rad per joint (0.01,0.02,...) or 10%")
+    if job.blend == "through" and job.tolerance is not None:
+        raise PtpError(f"{where}: tolerance applies to blend zone (through passes every waypoint exactly)")
+    try:
+        return parse_zone(job.tolerance) if job.blend == "zone" else None
+    except PtpError as exc:
+        raise PtpError(f"{where}: {exc}") from None
 
 
 def _text(where: Path, key: str, value: Any) -> str:
@@ -139,6 +164,12 @@ def _flag(where: Path, key: str, value: Any) -> bool:
     if not isinstance(value, bool):
         raise PtpError(f"{where}: {key} must be true or false, got {value!r}")
     return value
+
+
+def _tolerance(where: Path, value: Any) -> str:
+    if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+        raise PtpError(f"{where}: tolerance must be a number of rad or a string (0.01,0.02,... or 10%), got {value!r}")
+    return str(value)
 
 
 def _rate(where: Path, value: Any) -> float:
@@ -195,12 +226,15 @@ def prepare(job: Job) -> Batch:
 
     robot = load_robot(job.robot)
     if robot.has_dynamics and job.config is not None:
-        raise PtpError(f"job {job.name}: robot {robot.name} derives its limits from its model; config applies to tabulated robots")
+        raise PtpError(
+            f"job {job.name}: robot {robot.name} derives its limits from its model; config applies to tabulated robots"
+        )
     if not robot.has_dynamics:
         robot.config(job.config)
     params = {
         "version": __version__, "robot": robot_digest(robot.folder), "config": job.config, "accel": job.accel,
-        "methods": job.methods, "rate": job.rate, "verify": job.verify, "degrees": job.degrees,
+        "blend": job.blend, "tolerance": job.tolerance, "methods": job.methods, "rate": job.rate,
+        "verify": job.verify, "degrees": job.degrees,
     }
     fingerprint = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()
     return Batch(job, robot.folder, expand_inputs(job), fingerprint, run_parameters(robot, job.config, job.accel))
@@ -301,48 +335,47 @@ def finished_rows(paths: dict[str, Path], key: str, wanted: set[str]) -> list[di
 
 
 def plan_and_write(batch: Batch, item: Input, key: str, paths: dict[str, Path]) -> tuple[dict[str, Any], ...]:
-    """Plan (and verify) every method on one input, write its parts (segments last), return its runs rows.
+    """Plan (and verify) every method on one input, write its parts together (segments renamed last),
+    and return its runs rows.
 
     A method whose verification fails is written all the same (verify.parquet says where it fails)
     and its runs row is an error, so a rerun plans it again."""
     import polars as pl
 
     from ptp_tui.api import plan_robot
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_atomic
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
     from ptp_tui.waypoints import read_waypoints
 
     job = batch.job
     robot = worker_robot(batch.robot_folder)
     points = read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+    zone = job_zone(item.source, job)
     trajs, rows = [], []
     for method in job.methods:
         start = time.perf_counter()
-        traj = plan_robot(robot, points.positions, method, job.config, job.accel)
+        traj = plan_robot(robot, points.positions, method, job.config, job.accel, job.blend, zone)
         rows.append({
             **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
             "n_segments": traj.n_segments, "total_time": traj.total_time,
             "plan_seconds": time.perf_counter() - start, "planned_at": datetime.now(timezone.utc),
         })
         trajs.append(traj)
+    frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs])} if job.rate > 0 else {}
     reports = verify_all(robot, trajs, job) if job.verify else []
     for row, report in zip(rows, reports):
         row["verified"] = report.ok
         if not report.ok:
             from ptp_tui.verify_text import format_violation
 
-            row.update(status="error", error=f"{row['method']}: verification failed: {format_violation(report.violations()[0])}")
-    frames = {
-        "samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs]) if job.rate > 0 else None,
-        "verify": pl.concat([verify_frame(r, item.source, batch.run) for r in reports]) if reports else None,
-        "segments": pl.concat([segments_frame(t, item.source, batch.run) for t in trajs]),
-    }
+            worst = format_violation(report.violations()[0])
+            row.update(status="error", error=f"{row['method']}: verification failed: {worst}")
+    if reports:
+        frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
+    frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
+    for table in set(TABLES) - set(frames):
+        paths[table].unlink(missing_ok=True)
     stored = json.dumps([{**r, "planned_at": r["planned_at"].isoformat()} for r in rows])
-    for table in TABLES:
-        if frames[table] is None:
-            paths[table].unlink(missing_ok=True)
-            continue
-        meta = {HASH_KEY: key, RUNS_KEY: stored} if table == "segments" else None
-        write_atomic(frames[table], paths[table], metadata=meta)
+    write_all_atomic({paths[t]: frames[t] for t in TABLES if t in frames}, {HASH_KEY: key, RUNS_KEY: stored})
     return tuple(rows)
 
 
@@ -466,7 +499,10 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
     from ptp_tui.results import runs_frame, write_atomic
 
     job = batch.job
-    params = {"job": job.name, "rate": job.rate, "verify": job.verify, "degrees": job.degrees}
+    params = {
+        "job": job.name, "blend": job.blend, "tolerance": job.tolerance, "rate": job.rate, "verify": job.verify,
+        "degrees": job.degrees,
+    }
     rows = [{**row, **params} for o in outcomes for row in o.rows]
     try:
         write_atomic(runs_frame(rows), job.output / "runs.parquet")
@@ -538,12 +574,12 @@ def summary_json(result: Result) -> dict[str, Any]:
 
 def direct_job(
     patterns: list[str], robot: str, output: Path, config: str | None, methods: list[str] | None,
-    accel: str, rate: float, degrees: bool, verify: bool,
+    accel: str, rate: float, degrees: bool, verify: bool, blend: str = "through", tolerance: str | None = None,
 ) -> Job:
     """A job from waypoint files or globs named on the command line (relative to the current folder)."""
     return check_job(
         "ptp batch", name="batch", robot=robot, inputs=tuple(patterns), folder=Path.cwd(), output=output.resolve(),
         config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=_rate("ptp batch", rate),
-        degrees=degrees, verify=verify,
+        degrees=degrees, verify=verify, blend=blend, tolerance=tolerance,
     )
 

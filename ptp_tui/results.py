@@ -259,7 +259,7 @@ RUNS_SCHEMA = {
     "content_hash": pl.String, "n_segments": pl.Int32, "total_time": pl.Float64,
     "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
     "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
-    "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
+    "blend": pl.String, "tolerance": pl.String, "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
 }
 
 

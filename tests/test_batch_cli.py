@@ -131,8 +131,11 @@ def test_workers_2_output_equals_workers_1(tmp_path):
         assert proc.returncode == 0, proc.stderr
         runs[workers] = pl.read_parquet(tmp_path / f"out{workers}" / "runs.parquet").drop("plan_seconds", "planned_at")
     assert runs["1"].equals(runs["2"])
-    order = {"segments": ("source", "method", "segment", "joint_index"), "samples": ("source", "method", "segment", "t", "joint"),
-             "verify": ("source", "method", "segment", "joint", "quantity")}
+    order = {
+        "segments": ("source", "method", "segment", "joint_index"),
+        "samples": ("source", "method", "segment", "t", "joint"),
+        "verify": ("source", "method", "segment", "joint", "quantity"),
+    }
     for table, keys in order.items():
         one, two = (pl.read_parquet(tmp_path / d / f"{table}*.parquet").sort(keys) for d in ("out1", "out2"))
         assert one.height > 0 and one.equals(two), table
@@ -193,7 +196,8 @@ def test_direct_files_with_defaults(tmp_path, monkeypatch):
     assert len(list(out.glob("segments-*.parquet"))) == 2
     assert not list(out.glob("samples*.parquet")) and not list(out.glob("verify*.parquet"))  # rate 0, no verify
     runs = pl.read_parquet(out / "runs.parquet")
-    assert runs["source"].to_list() == ["inputs/wp_000.csv", "inputs/wp_001.csv"] and runs["method"].unique().to_list() == ["proposed"]
+    assert runs["source"].to_list() == ["inputs/wp_000.csv", "inputs/wp_001.csv"]
+    assert runs["method"].unique().to_list() == ["proposed"]
 
 
 def test_bundled_table6_job_as_a_subprocess(tmp_path):

@@ -83,6 +83,11 @@ def test_generated_waypoints_are_reachable_for_the_ur5e():
         ({"inputs": '"inputs/*.csv"'}, "inputs must be a list of strings"),
         ({"inputs": "[]"}, "no inputs"),
         ({"name": '""'}, "name must be a non-empty string"),
+        ({"blend": '"zone"', "tolerance": '"10%"'}, "blend and tolerance apply to the continuous method"),
+        ({"methods": '["continuous"]', "blend": '"zone"'}, "blend zone needs a tolerance"),
+        ({"methods": '["continuous"]', "tolerance": '"10%"'}, "tolerance applies to blend zone"),
+        ({"methods": '["continuous"]', "blend": '"round"'}, "blend 'round' is unknown"),
+        ({"methods": '["continuous"]', "blend": '"zone"', "tolerance": '"abc"'}, "zone tolerance 'abc'"),
     ],
 )
 def test_bad_job_files_name_the_file_and_the_key(tmp_path, change, message):
@@ -203,7 +208,8 @@ def test_bad_inputs_are_recorded_and_the_rest_still_run(tmp_path):
     assert sorted(set(runs["source"])) == ["inputs/bad_number.csv", "inputs/bad_single.csv"] and runs.height == 4
     number = runs.filter(pl.col("source") == "inputs/bad_number.csv")["error"][0]
     assert "line 3" in number and "'zero' is not a number" in number
-    assert set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["source"]) == {f"inputs/wp_0{k}.csv" for k in range(3)}
+    written = set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["source"])
+    assert written == {f"inputs/wp_0{k}.csv" for k in range(3)}
     again = run(read_job(job_file(tmp_path)))
     assert sorted(o.status for o in again.outcomes) == ["error", "error", "skipped", "skipped", "skipped"]
 
@@ -228,6 +234,27 @@ def test_an_input_that_fails_verification_is_written_and_recorded_as_an_error(tm
     assert not verify["passed"].all()
     assert pl.read_parquet(tmp_path / "out" / "segments*.parquet").height > 0
     assert run(job).outcomes[0].status == "error"
+
+
+def test_a_continuous_zone_job_reads_back_as_planned(tmp_path):
+    from ptp_tui.zone import parse_zone
+
+    paths = write_inputs(tmp_path / "inputs", 2)
+    job = read_job(job_file(tmp_path, methods='["proposed", "continuous"]', blend='"zone"', tolerance='"10%"'))
+    assert run(job).exit_code == 0
+    runs = pl.read_parquet(tmp_path / "out" / "runs.parquet")
+    assert set(runs["blend"]) == {"zone"} and set(runs["tolerance"]) == {"10%"} and runs["verified"].all()
+    segments = pl.read_parquet(tmp_path / "out" / "segments*.parquet")
+    robot = load_robot("paper6")
+    for path in paths:
+        positions = read_waypoints(path, robot.joint_names).positions
+        mine = plan_robot(robot, positions, "continuous", "C", "paper", "zone", parse_zone("10%"))
+        rows = segments.filter((pl.col("source") == f"inputs/{path.name}") & (pl.col("method") == "continuous"))
+        back = trajectory_from_segments(rows)
+        assert back.total_time == mine.total_time
+        t = np.linspace(0.0, mine.total_time, 29)
+        np.testing.assert_allclose(back.evaluate(t).q, mine.evaluate(t).q, rtol=0, atol=1e-12)
+    assert [o.status for o in run(job).outcomes] == ["skipped", "skipped"]
 
 
 def test_a_source_that_left_the_job_is_pruned(tmp_path):
