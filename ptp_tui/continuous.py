@@ -28,6 +28,7 @@ import numpy as np
 
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
+from ptp_tui.profile import plan_profiles
 from ptp_tui.robot import Robot
 
 if TYPE_CHECKING:
@@ -44,6 +45,8 @@ SWEEPS = 12  # most passes of the search over all waypoints
 SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
 TORQUE_SHARE = 1.0 - 1e-3  # of rated torque: what candidate segments may use, leaving room between samples
 
+SLOWEST = 1e-3  # a joint of a rest-to-rest segment is slowed to at most this fraction of its own speed
+JERK_SIGNS = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])  # of a double-S profile's 7 phases
 FIXED, REVERSE, CARRY = 0, 1, 2  # how a joint passes a waypoint
 
 
@@ -266,11 +269,33 @@ def point_to_point_motions(traj: Trajectory) -> Motions:
     """The paper's point-to-point trajectory as per-joint constant-jerk motions (exactly the same motion)."""
     p = traj.profiles
     n_j = traj.waypoints.shape[1]
-    pattern = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])
-    jerk = np.sign(p.distance)[:, None, None] * p.jerk[:, None, None] * traj.dsf[:, :, None] * pattern
+    jerk = np.sign(p.distance)[:, None, None] * p.jerk[:, None, None] * traj.dsf[:, :, None] * JERK_SIGNS
     t = np.repeat(p.phase_durations[:, None, :], n_j, axis=1)
     zero = np.zeros_like(traj.dsf)
     return Motions(traj.start_times, p.duration, traj.waypoints[:-1], zero, zero.copy(), t, jerk)
+
+
+def rest_motions(waypoints: np.ndarray, limits: SegmentLimits) -> tuple[Motions, np.ndarray]:
+    """Rest-to-rest segments as fast as the slowest joint allows, every other joint gently slowed to match.
+
+    Joint i's own minimum time tau_i (a double-S profile on its own limits) bounds the
+    segment at T = max tau_i; joint i then runs its own profile on limits (v f, a f^2,
+    j f^3) with f = tau_i / T, which is the same motion slowed uniformly to end at T
+    (a joint that needs under `SLOWEST` of T keeps f = SLOWEST and rests early). Its
+    jerk, f^3 of the limit, is what lets corners blend. Returns the motions, one after
+    the other, and each joint's own minimum time (n_seg, n_joints).
+    """
+    d = np.diff(waypoints, axis=0)
+    v, a, j = limits.quantities()
+    own = plan_profiles(d.ravel(), v.ravel(), a.ravel(), j.ravel()).duration.reshape(d.shape)
+    segment = own.max(axis=1, initial=0.0)
+    f = np.maximum(np.divide(own, segment[:, None], out=np.ones_like(own), where=segment[:, None] > 0), SLOWEST)
+    p = plan_profiles(d.ravel(), (v * f).ravel(), (a * f**2).ravel(), (j * f**3).ravel())
+    t = p.phase_durations.reshape(d.shape + (PHASES,))
+    jerk = ((np.sign(p.distance) * p.jerk)[:, None] * JERK_SIGNS).reshape(d.shape + (PHASES,))
+    zero = np.zeros_like(d)
+    start = np.concatenate([[0.0], np.cumsum(segment)[:-1]]) if len(segment) else np.zeros(0)
+    return Motions(start, segment, waypoints[:-1], zero, zero.copy(), t, jerk), own
 
 
 @dataclass(frozen=True)
@@ -333,6 +358,10 @@ class SegmentSolver:
         """Synchronised duration of segment k between the states, inf where ruckig finds none."""
         return self.out.duration if self.solve(k, v0, a0, v1, a1) else np.inf
 
+    def own_durations(self) -> np.ndarray:
+        """Each joint's own minimum duration in the last solved segment (the largest bounds the segment)."""
+        return np.array(self.out.independent_min_durations)
+
     def piece(self, k: int, v0, a0, v1, a1) -> Piece | None:
         """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
         if not self.solve(k, v0, a0, v1, a1):
@@ -350,9 +379,11 @@ class SegmentSolver:
         if not found.within(limits, self.low, self.high).all():
             return None
         piece = Piece(self.out.duration, t, j)
-        if self.accept is not None and not self.accept(piece.samples(*start)):
-            return None
-        return piece
+        return piece if self.approves(piece, *start) else None
+
+    def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
+        """Whether the `accept` check (if any) approves the piece's motion from (p0, v0, a0)."""
+        return self.accept is None or self.accept(piece.samples(p0, v0, a0))
 
 
 def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
@@ -375,6 +406,11 @@ def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarr
     return fixed if np.all(miss <= 1e-12 * size) else None
 
 
+def at_rest(*states: np.ndarray) -> bool:
+    """True where every given velocity and acceleration is zero."""
+    return not any(x.any() for x in states)
+
+
 def passing_kinds(waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """How each joint passes each waypoint (FIXED, REVERSE or CARRY) and the sign of the way it leaves."""
     step = np.sign(np.diff(waypoints, axis=0))
@@ -390,7 +426,7 @@ class PassingSearch:
     """Coordinate search over the velocity and acceleration each joint passes each waypoint with.
 
     It starts at rest at every waypoint (each segment the faster of the paper's
-    point-to-point motion and ruckig's rest-to-rest motion) and, waypoint by waypoint and
+    point-to-point motion and `rest_motions`) and, waypoint by waypoint and
     joint by joint, line-searches the acceleration (and, where the joint carries on, the
     velocity), keeping a change only if the two segments it touches get shorter. A joint
     that does not bound either segment's time is left at its calm state.
@@ -405,38 +441,67 @@ class PassingSearch:
         self.a = np.zeros((n_seg + 1, n_j))
         # the limits a passing state must respect: those of both segments it joins
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
-        self.time = base.durations.copy()
-        self.pieces: list[Piece | None] = [None] * n_seg  # None: the point-to-point motion
+        rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
+        self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
+        zero = np.zeros(n_j)
         for k in range(n_seg):
-            self.time[k], self.pieces[k] = self.build(k, self.v[k], self.a[k], self.v[k + 1], self.a[k + 1])
+            piece = Piece(float(rest.duration[k]), rest.t[k], rest.j[k])
+            if piece.duration < base.durations[k] - EPS and solver.approves(piece, base.waypoints[k], zero, zero):
+                self.rest[k] = (piece.duration, piece)
+        self.time = np.array([time for time, _ in self.rest])
+        self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
+        self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
 
     def estimate(self, k: int, v0, a0, v1, a1) -> float:
         """Duration of segment k between the states, as `build` makes it when every check passes."""
-        time = self.solver.duration(k, v0, a0, v1, a1)
-        if not (np.any(v0) or np.any(a0) or np.any(v1) or np.any(a1)):
-            time = min(time, float(self.base.durations[k]))
-        return time
+        return self.rest[k][0] if at_rest(v0, a0, v1, a1) else self.solver.duration(k, v0, a0, v1, a1)
 
-    def build(self, k: int, v0, a0, v1, a1) -> tuple[float, Piece | None]:
-        """Duration and exact motion of segment k (None: the point-to-point one); inf if no motion passes the checks."""
-        at_rest = not (np.any(v0) or np.any(a0) or np.any(v1) or np.any(a1))
-        if at_rest and not self.solver.duration(k, v0, a0, v1, a1) < self.base.durations[k] - EPS:
-            return float(self.base.durations[k]), None
+    def build(self, k: int, v0, a0, v1, a1) -> tuple[float, Piece | None, np.ndarray]:
+        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of segment k.
+
+        The duration is inf if no motion between these (not all rest) states passes the checks.
+        """
+        if at_rest(v0, a0, v1, a1):
+            return (*self.rest[k], self.rest_own[k])
         piece = self.solver.piece(k, v0, a0, v1, a1)
         if piece is None:
-            return (float(self.base.durations[k]) if at_rest else np.inf), None
-        return piece.duration, piece
+            return np.inf, None, np.zeros(len(v0))
+        return piece.duration, piece, self.solver.own_durations()
 
     def run(self) -> None:
-        """Sweep over every free (waypoint, joint) until a sweep changes nothing."""
+        """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
+
+        A line searched before is searched again only once a state it depends on (at its
+        waypoint or either neighbour) has changed, since it would find the same point.
+        """
         free = [(int(k), int(i)) for k, i in np.argwhere(self.kind != FIXED)]
+        changes = np.zeros(len(self.v), int)  # per waypoint, how often its passing state changed
+        searched: dict[tuple[int, int, str], tuple[int, ...]] = {}
         for _ in range(SWEEPS):
             changed = False
             for k, i in free:
+                if not self.bounds(k, i):
+                    continue
                 for line in ("a", "v") if self.kind[k, i] == CARRY else ("a",):
-                    changed |= self.improve(k, i, line)
+                    seen = tuple(changes[k - 1 : k + 2])
+                    if searched.get((k, i, line)) == seen:
+                        continue
+                    searched[(k, i, line)] = seen
+                    if self.improve(k, i, line):
+                        changes[k] += 1
+                        changed = True
             if not changed:
                 break
+
+    def bounds(self, k: int, i: int) -> bool:
+        """Whether joint i may shorten a segment next to waypoint k: it is the slowest joint there (its own
+        minimum duration is the segment's), or the segment is longer than every joint's own minimum (ruckig
+        had to avoid a duration some joint cannot take), where any joint's passing state may matter."""
+        for s in (k - 1, k):
+            slowest = self.own[s].max()
+            if self.time[s] > slowest * (1.0 + 1e-9) + EPS or self.own[s, i] >= slowest * (1.0 - 1e-9) - EPS:
+                return True
+        return False
 
     def with_state(self, k: int, i: int, v: float, a: float) -> tuple[np.ndarray, np.ndarray]:
         """The passing velocities and accelerations at waypoint k with joint i's replaced."""
@@ -499,13 +564,14 @@ class PassingSearch:
     def accept(self, k: int, i: int, v: float, a: float, current: float) -> bool:
         """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
         vk, ak = self.with_state(k, i, v, a)
-        t0, p0 = self.build(k - 1, self.v[k - 1], self.a[k - 1], vk, ak)
-        t1, p1 = self.build(k, vk, ak, self.v[k + 1], self.a[k + 1])
+        t0, p0, o0 = self.build(k - 1, self.v[k - 1], self.a[k - 1], vk, ak)
+        t1, p1, o1 = self.build(k, vk, ak, self.v[k + 1], self.a[k + 1])
         if not t0 + t1 < current - EPS:
             return False
         self.v[k], self.a[k] = vk, ak
         self.time[k - 1], self.time[k] = t0, t1
         self.pieces[k - 1], self.pieces[k] = p0, p1
+        self.own[k - 1], self.own[k] = o0, o1
         return True
 
     def motions(self) -> Motions:

@@ -25,6 +25,7 @@ from ptp_tui.planner import SegmentLimits, State, Trajectory
 
 LEVELS = 64  # overlap steps per corner, each 1/LEVELS of half the shorter segment
 SAMPLES = 65  # instants across the overlap where the closest approach is looked for
+DENSE = 257  # instants across the overlap at which an `accept` check (torque) sees the blend
 
 
 @dataclass(frozen=True)
@@ -124,24 +125,27 @@ def corner(
     half = 0.5 * min(rest.duration[k - 1], rest.duration[k])
     overlaps = half * np.arange(LEVELS, 0, -1) / LEVELS
     cap = tuple(np.minimum(x[k - 1], x[k]) for x in limits.quantities())
-    fits = window_peaks(rest, k, overlaps).within(cap, *position_limits).all(axis=-1)
+    overlaps = overlaps[window_peaks(rest, k, overlaps).within(cap, *position_limits).all(axis=-1)]
+    if not overlaps.size:
+        return 0.0, 0.0
     fractions = np.linspace(0.0, 1.0, SAMPLES)
-    for o in overlaps[fits]:
-        state = blend_state(rest, k, o, o * fractions)
-        miss = np.abs(state.q - rest.p0[k])
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            ratio = np.where(miss == 0.0, 0.0, miss / allowed).max(axis=1)
-        best = int(np.argmin(ratio))
-        if ratio[best] <= 1.0 and (accept is None or accept(state)):
-            return float(o), float(o * fractions[best])
+    tau = overlaps[:, None] * fractions
+    state = blend_state(rest, k, np.repeat(overlaps, SAMPLES), tau.ravel())
+    miss = np.abs(state.q - rest.p0[k]).reshape(overlaps.size, SAMPLES, -1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = np.where(miss == 0.0, 0.0, miss / allowed).max(axis=2)
+    closest = ratio.argmin(axis=1)
+    for i in np.flatnonzero(ratio[np.arange(overlaps.size), closest] <= 1.0):
+        o = overlaps[i]
+        if accept is None or accept(blend_state(rest, k, np.full(DENSE, o), np.linspace(0.0, o, DENSE))):
+            return float(o), float(tau[i, closest[i]])
     return 0.0, 0.0
 
 
-def blend_state(rest: Motions, k: int, overlap: float, tau: np.ndarray) -> State:
-    """State of the blend of segments k-1 and k at times `tau` after segment k's start (within the overlap)."""
+def blend_state(rest: Motions, k: int, overlap: np.ndarray, tau: np.ndarray) -> State:
+    """State of the blend of segments k-1 and k overlapping by `overlap`, at `tau` after segment k's start."""
     n = tau.size
-    shift = rest.duration[k - 1] - overlap
-    before = rest.at(np.full(n, k - 1), shift + tau)
+    before = rest.at(np.full(n, k - 1), rest.duration[k - 1] - overlap + tau)
     after = rest.at(np.full(n, k), tau)
     return State(before[0] + after[0] - rest.p0[k], *(b + a for b, a in zip(before[1:], after[1:])))
 

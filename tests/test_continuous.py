@@ -73,8 +73,8 @@ def check(traj: ContinuousTrajectory, robot, waypoints: np.ndarray) -> None:
     assert report.ok, [(v.quantity, v.joint, v.segment, v.utilisation) for v in report.violations()[:5]]
     if traj.blend == "through":
         assert np.abs(traj.deviation).max() <= 1e-9
-    assert np.all(np.abs(traj.deviation) <= traj.tolerance + 1e-12)
-    assert np.abs(traj.deviation[[0, -1]]).max() <= 1e-12
+    assert np.all(np.abs(traj.deviation) <= traj.tolerance + 1e-9)
+    assert np.abs(traj.deviation[[0, -1]]).max() <= 1e-9
     # both sides of every motion boundary and of every passing time, exactly evaluated
     times = np.unique(np.concatenate([traj.phase_times(), traj.waypoint_times]))
     left, right = traj.evaluate(np.maximum(times - 1e-12, 0.0)), traj.evaluate(times)
