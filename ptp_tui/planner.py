@@ -105,6 +105,7 @@ class Trajectory:
     def phase_times(self) -> np.ndarray:
         """Absolute times of every phase boundary of every segment, sorted, unique."""
         ends = self.start_times[:, None] + self.profiles.phase_ends
+        ends[:, -1] = self.waypoint_times[1:]  # the same instant as the waypoint time, not one rounding apart
         return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
 
     def segment_at(self, t: np.ndarray) -> np.ndarray:
@@ -132,6 +133,7 @@ class Trajectory:
         delta = q1 - q0
         q = np.where(s >= 0.5, q1 - delta * (1.0 - s), q0 + delta * s)
         dsf = self.dsf[k]
+        j = np.where((t < 0.0) | (t > self.total_time), 0.0, j)  # at rest outside the motion
         return State(q, dsf * v[:, None], dsf * a[:, None], dsf * j[:, None])
 
     def sample_times(self, rate: float) -> np.ndarray:

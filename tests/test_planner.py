@@ -151,3 +151,21 @@ def test_sample_times_hold_the_grid_and_every_boundary(paper6):
     assert t[0] == 0 and t[-1] == traj.total_time
     grid = np.arange(int(traj.total_time * 1000) + 1) / 1000.0
     assert np.all(np.isin(grid, t))
+
+
+def test_rest_before_and_after_the_motion(paper6):
+    c = paper6.config("C")
+    wp = np.array([[0, 0, 0, 0, 0, 0], [0.3, 0.1, 0, 0, 0, 0]], float)
+    traj = plan(wp, limits_for(1, c.velocity, c.acceleration, c.jerk), paper6.joint_names)
+    s = traj.evaluate(np.array([-1.0, traj.total_time + 1.0]))
+    np.testing.assert_array_equal(s.q, wp)
+    assert np.all(s.qd == 0) and np.all(s.qdd == 0) and np.all(s.qddd == 0)
+
+
+def test_phase_times_have_no_near_duplicates(paper6):
+    c = paper6.config("C")
+    rng = np.random.default_rng(3)
+    wp = rng.uniform(-1, 1, (30, 6))
+    traj = plan(wp, limits_for(29, c.velocity, c.acceleration, c.jerk), paper6.joint_names)
+    t = traj.phase_times()
+    assert np.all(np.diff(t) > 1e-12) and set(traj.waypoint_times) <= set(t)
