@@ -30,7 +30,7 @@ import tomllib
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import datetime, timezone
 from multiprocessing import get_context
 from pathlib import Path
@@ -282,16 +282,25 @@ def wanted_tables(job: Job) -> set[str]:
     return {"segments"} | ({"samples"} if job.rate > 0 else set()) | ({"verify"} if job.verify else set())
 
 
+def skipped(batch: Batch, item: Input) -> Outcome | None:
+    """The outcome of an input whose parts are current (nothing to do), else None."""
+    try:
+        key = content_key(batch.fingerprint, item.path.read_bytes())
+    except OSError:
+        return None  # planning it records the error
+    done = finished_rows(table_paths(batch.job.output, item.part), key, wanted_tables(batch.job))
+    return None if done is None else Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
+
+
 def run_input(batch: Batch, item: Input, force: bool) -> Outcome:
     """Plan one input with every method and write its parts, or skip it if its parts are current."""
+    if not force and (outcome := skipped(batch, item)) is not None:
+        return outcome
     start = time.perf_counter()
     paths = table_paths(batch.job.output, item.part)
     key = None
     try:
         key = content_key(batch.fingerprint, item.path.read_bytes())
-        done = None if force else finished_rows(paths, key, wanted_tables(batch.job))
-        if done is not None:
-            return Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
         rows = plan_and_write(batch, item, key, paths)
     except Exception as exc:  # one bad input must not stop the batch: record it and go on
         message = error_message(exc, item.path)
@@ -474,10 +483,19 @@ def run_serial(batch: Batch, workers: int, force: bool, fail_fast: bool, report:
 
 
 def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
-    """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks)."""
+    """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks); unchanged
+    inputs are skipped here, without a round trip to a worker."""
     outcomes: list[Outcome] = []
+    task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-        pending: set[Future] = {pool.submit(run_input, batch, item, force) for item in batch.inputs}
+        pending: set[Future] = set()
+        for item in batch.inputs:
+            outcome = None if force else skipped(batch, item)
+            if outcome is None:
+                pending.add(pool.submit(run_input, task, item, True))  # checked just now: plan it
+            else:
+                outcomes.append(outcome)
+                report(outcome)
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:

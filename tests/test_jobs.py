@@ -303,6 +303,8 @@ def test_two_workers_write_what_one_writes(tmp_path):
         assert a.equals(b), table
     a, b = (pl.read_parquet(tmp_path / d / "runs.parquet").drop("plan_seconds", "planned_at", "job") for d in ("one", "two"))
     assert a.equals(b)
+    again = run(read_job(job_file(tmp_path, output='"two"')), workers=2)
+    assert [o.status for o in again.outcomes] == ["skipped"] * 6
 
 
 def test_runs_rows_survive_the_metadata_round_trip(tmp_path):
