@@ -39,9 +39,9 @@ def example() -> Session:
     return session
 
 
-def on_puma(puma) -> Session:
+def on_puma(puma, methods=("proposed", "reference")) -> Session:
     session = Session()
-    session.add_waypoints(TABLE6, puma)
+    session.add_waypoints(TABLE6, puma, methods=methods)
     return session
 
 

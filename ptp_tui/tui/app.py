@@ -14,8 +14,8 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
 
-from ptp_tui.errors import PtpError
 from ptp_tui.api import METHODS
+from ptp_tui.errors import PtpError
 from ptp_tui.tui.plot import TrajectoryPlot, quantities
 from ptp_tui.tui.screens import HelpScreen, PathPrompt
 from ptp_tui.tui.session import Run, Session
@@ -66,6 +66,8 @@ class PtpApp(App[None]):
         self.segment = 0  # index of the chosen segment of that run
         self.quantity = "velocity"
         self.joint: int | None = None  # None: every joint
+        self.compared: tuple[Run, list[Run]] | None = None  # the last comparison and the run it is of
+        self.shown_torque = False  # whether the footer offers the torque plot
 
     @property
     def run_now(self) -> Run:
@@ -122,7 +124,9 @@ class PtpApp(App[None]):
             self.joint = None
         self.query_one(SegmentsTable).show(run, self.segment)
         self.query_one(WhatIfPanel).show(run)
-        self.refresh_bindings()
+        if self.shown_torque != run.has_torque:  # the footer offers `t` only where torque can be plotted
+            self.shown_torque = run.has_torque
+            self.refresh_bindings()
         self.show_segment()
 
     def show_segment(self) -> None:
@@ -147,10 +151,15 @@ class PtpApp(App[None]):
             self.show_comparison()
 
     def show_comparison(self) -> None:
-        try:
-            self.query_one(CompareTable).show(self.session.comparison(self.current), self.segment)
-        except PtpError as exc:
-            self.notify(str(exc), title="comparison", severity="error")
+        """Compare the chosen run with the other methods (planned once per run, then kept)."""
+        run = self.run_now
+        if self.compared is None or self.compared[0] is not run:
+            try:
+                self.compared = (run, self.session.comparison(self.current))
+            except PtpError as exc:
+                self.notify(str(exc), title="comparison", severity="error")
+                return
+        self.query_one(CompareTable).show(self.compared[1], self.segment)
 
     # -- events from the views ------------------------------------------------------------
 
@@ -159,9 +168,10 @@ class PtpApp(App[None]):
         if event.data_table.id == "runs" and row != self.current:
             self.current = row
             self.show_run()
-        elif event.data_table.id == "segments" and row != self.segment:
-            self.segment = row
-            self.show_segment()
+        elif event.data_table.id in ("segments", "compare") and row != self.segment:
+            if row < self.run_now.trajectory.n_segments:  # the comparison's last row is the total
+                self.segment = row
+                self.show_segment()
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         if event.data_table.id == "runs":
@@ -243,9 +253,11 @@ class PtpApp(App[None]):
         """Open results (a folder) or plan a waypoint file on the chosen run's robot; choose the first new run."""
         if not path:
             raise PtpError("give a results folder or a waypoint file")
-        before = len(self.session.runs)
+        before, notes = len(self.session.runs), len(self.session.notes)
         if Path(path).is_dir():
             added = self.session.add_results(path)
+            for note in self.session.notes[notes:]:
+                self.notify(note, title="could not read", severity="warning", timeout=10)
         else:
             run = self.run_now
             if run.robot is None:

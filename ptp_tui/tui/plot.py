@@ -79,8 +79,9 @@ class TrajectoryPlot(PlotextPlot):
         plt.vline(end, HIGHLIGHT)
         shown = values[:, list(joints)]
         if joint is None:  # the curves set the scale; far-away limits of other joints fall outside
-            span = max(float(np.abs(shown).max()), 1e-12) * 1.1
-            plt.ylim(float(shown.min()) - 0.05 * span, float(shown.max()) + 0.05 * span)
+            low, high = float(shown.min()), float(shown.max())
+            pad = 0.05 * max(high - low, 1e-12)
+            plt.ylim(low - pad, high + pad)
         plt.xlim(0.0, traj.total_time)
         who = "all joints" if joint is None else traj.joint_names[joint]
         plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s")

@@ -183,8 +183,8 @@ class Session:
         return out
 
     def save(self, index: int, folder: str | Path, rate: float = 1000.0) -> Path:
-        """Write run `index` as segments.parquet, samples.parquet at `rate` Hz and, for robots with a
-        dynamic model, verify.parquet into `folder`."""
+        """Write run `index` as segments.parquet, samples.parquet at `rate` Hz and, with its robot known,
+        verify.parquet into `folder`."""
         from ptp_tui.cli import write_plan
 
         run = self.runs[index]
