@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ptp_tui.errors import PtpError
+from ptp_tui.planner import LIMIT_RANGE
 
 SHEET = "robot.toml"
 ROBOT_KEYS = {
@@ -228,6 +229,15 @@ def _config(where: Path, name: str, raw: Any, n: int) -> TabulatedLimits:
         if key not in raw:
             raise PtpError(f"{where}: configs.{name}.{key} is missing")
     arrays = [_vector(where, f"configs.{name}.{key}", raw[key], n, positive=True) for key in CONFIG_KEYS]
+    low, high = LIMIT_RANGE
+    for key, values in zip(CONFIG_KEYS, arrays):
+        outside = (values < low) | (values > high)
+        if outside.any():
+            i = int(np.argmax(outside))
+            raise PtpError(
+                f"{where}: configs.{name}.{key}[{i}] = {values[i]:g} is outside [{low:g}, {high:g}], "
+                "the range the planner computes with; check its units"
+            )
     return TabulatedLimits(*arrays)
 
 

@@ -39,6 +39,8 @@ def read_waypoints(
 ) -> Waypoints:
     """Read and check a waypoint file for a robot with these joints and position limits."""
     path = Path(path)
+    if path.is_dir():
+        raise PtpError(f"{path}: is a folder; give one waypoint file (ptp batch plans many)")
     if not path.is_file():
         raise PtpError(f"{path}: no such waypoint file")
     if path.suffix.lower() == ".parquet":
