@@ -10,7 +10,9 @@ every segment on the smallest limits of all joints.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -184,13 +186,60 @@ def plan(
     A segment where no joint moves gets duration zero and max_joint -1; a single
     waypoint gives a trajectory with no segments.
     """
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
+    check_method(method)
     waypoints = np.asarray(waypoints, float)
     planning = limits.smallest() if method == "reference" else limits
     with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
         delta = np.diff(waypoints, axis=0)
     check_domain(delta, planning, tuple(joint_names))
+    return assemble(waypoints, tuple(joint_names), method, plan_segments(delta, planning))
+
+
+def plan_many(
+    paths: Sequence[np.ndarray],
+    limits: Sequence[SegmentLimits],
+    joint_names: tuple[str, ...],
+    method: str = "proposed",
+) -> list[Trajectory]:
+    """Plan many independent waypoint arrays (a batch of files) at once; each result is what `plan` gives for it.
+
+    The segments of all paths go through the arithmetic together, so a path costs a few
+    slices instead of a planner call. A step or limit outside the planner's range raises
+    the PtpError `plan` would, prefixed with the path's 1-based index.
+    """
+    check_method(method)
+    names = tuple(joint_names)
+    if len(paths) != len(limits):
+        raise ValueError(f"{len(paths)} waypoint arrays but {len(limits)} limits")
+    if not paths:
+        return []
+    points = [np.asarray(w, float) for w in paths]
+    with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
+        deltas = [np.diff(w, axis=0) for w in points]
+    delta = np.concatenate(deltas)
+    planning = SegmentLimits(*(np.concatenate(x) for x in zip(*(lim.quantities() for lim in limits))))
+    planning = planning.smallest() if method == "reference" else planning
+    rows = [slice(end - d.shape[0], end) for d, end in zip(deltas, np.cumsum([d.shape[0] for d in deltas]))]
+    try:
+        check_domain(delta, planning, names)
+    except PtpError:
+        for i, (d, r) in enumerate(zip(deltas, rows)):
+            try:
+                check_domain(d, take(planning, r), names)
+            except PtpError as exc:
+                raise PtpError(f"input {i + 1}: {exc}") from None
+        raise
+    flat = plan_segments(delta, planning)
+    return [assemble(w, names, method, {k: take(v, r) for k, v in flat.items()}) for w, r in zip(points, rows)]
+
+
+def check_method(method: str) -> None:
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
+
+
+def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> dict[str, Any]:
+    """The per-segment fields of a Trajectory for displacements `delta` (n_seg, n_joints) under `planning`."""
     size = np.abs(delta)
     moving = size.max(axis=1, initial=0.0) > 0.0
     max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
@@ -200,19 +249,21 @@ def plan(
 
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
     used = [lim[rows, np.maximum(max_joint, 0)] * f.min(axis=1) for lim, f in zip(planning.quantities(), factors)]
-    profiles = plan_profiles(d_max, *used)
-    starts = np.concatenate([[0.0], np.cumsum(profiles.duration)[:-1]]) if len(profiles) else np.zeros(0)
-    return Trajectory(
-        joint_names=tuple(joint_names),
-        waypoints=waypoints,
-        method=method,
-        limits=planning,
-        max_joint=max_joint,
-        dsf=dsf,
-        vsf=factors[0],
-        asf=factors[1],
-        jsf=factors[2],
-        planned=SegmentLimits(*(u[:, None] for u in used)),
-        profiles=profiles,
-        start_times=starts,
-    )
+    return {
+        "limits": planning, "max_joint": max_joint, "dsf": dsf, "vsf": factors[0], "asf": factors[1],
+        "jsf": factors[2], "planned": SegmentLimits(*(u[:, None] for u in used)), "profiles": plan_profiles(d_max, *used),
+    }
+
+
+def take(value: Any, rows: slice) -> Any:
+    """The given segments of one per-segment field (an array, SegmentLimits or Profiles)."""
+    if isinstance(value, SegmentLimits):
+        return SegmentLimits(*(x[rows] for x in value.quantities()))
+    return value.take(rows) if isinstance(value, Profiles) else value[rows]
+
+
+def assemble(waypoints: np.ndarray, joint_names: tuple[str, ...], method: str, fields: dict[str, Any]) -> Trajectory:
+    """The Trajectory through `waypoints` from its per-segment fields, segments one after the other."""
+    durations = fields["profiles"].duration
+    starts = np.concatenate([[0.0], np.cumsum(durations)[:-1]]) if len(durations) else np.zeros(0)
+    return Trajectory(joint_names=joint_names, waypoints=waypoints, method=method, start_times=starts, **fields)
