@@ -185,10 +185,14 @@ class PtpApp(App[None]):
 
     def on_what_if_panel_request(self, request: WhatIfPanel.Request) -> None:
         panel = self.query_one(WhatIfPanel)
+        before = self.run_now
         try:
-            self.session.change(self.current, **request.changes)
+            after = self.session.change(self.current, **request.changes)
         except PtpError as exc:
             panel.show_error(str(exc))
+            return
+        if after is before:  # nothing changed (a field left as it was)
+            panel.show_error("")
             return
         self.query_one(RunsTable).show(self.session.runs, self.current)
         self.show_run()
