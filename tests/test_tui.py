@@ -376,6 +376,9 @@ def test_every_view_renders_at_small_and_large_sizes(size, puma):
             assert app.query_one("TabbedContent").active == ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")[int(key) - 1]
         wide = app.query_one("#browse-plot").display
         assert wide == (size == (160, 48))
+        await pilot.resize_terminal(*((80, 24) if wide else (160, 48)))
+        await pilot.pause()
+        assert app.query_one("#browse-plot").display == (not wide)  # the dashboard follows the terminal
 
     drive(on_puma(puma), steps, size)
 

@@ -245,8 +245,8 @@ class PtpApp(App[None]):
 
     def action_open(self) -> None:
         bot = self.run_now.robot
-        on = f" (waypoints are planned on {bot.name})" if bot else ""
-        self.push_screen(PathPrompt(f"Open a results folder or a waypoint file{on}:", "", self._open), self._done)
+        on = f", planned on {bot.name}" if bot else ""
+        self.push_screen(PathPrompt(f"Open results (a folder) or waypoints (a file{on}):", "", self._open), self._done)
 
     def _save(self, folder: str) -> str:
         if not folder:
