@@ -461,8 +461,10 @@ def run_batch(
     start = time.perf_counter()
     with locked(output):
         remove_temporaries(output)
-        runner = run_parallel if workers > 1 else run_serial
-        outcomes, complete = runner(batch, workers, force, fail_fast, report)
+        if workers > 1:
+            outcomes, complete = run_parallel(batch, workers, force, fail_fast, report)
+        else:
+            outcomes, complete = run_serial(batch, force, fail_fast, report)
         order = {item.source: i for i, item in enumerate(batch.inputs)}
         outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
         write_runs(batch, outcomes)
@@ -470,7 +472,7 @@ def run_batch(
     return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned)
 
 
-def run_serial(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
+def run_serial(batch: Batch, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
     """Every input in this process, in order."""
     outcomes = []
     for item in batch.inputs:
