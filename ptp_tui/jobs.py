@@ -199,12 +199,14 @@ class Batch:
 
 
 def expand_inputs(job: Job) -> tuple[Input, ...]:
-    """Every file the job's globs match, sorted by source; a plain path is kept even if missing."""
+    """Every file the job's globs match (none of the job's own output), sorted by source; a plain path
+    is kept even if missing."""
     sources: set[str] = set()
     for pattern in job.inputs:
         if glob.has_magic(pattern):
             matches = glob.glob(pattern, root_dir=job.folder, recursive=True)
-            sources.update(m for m in matches if (job.folder / m).is_file())
+            files = [job.folder / m for m in matches]
+            sources.update(m for m, f in zip(matches, files) if f.is_file() and not f.resolve().is_relative_to(job.output))
         else:
             sources.add(pattern)
     if not sources:

@@ -132,6 +132,14 @@ def test_inputs_sorted_unique_and_part_names_distinct(tmp_path):
     assert part_name("a b/w*p.csv").startswith("w_p-")
 
 
+def test_globs_never_take_the_jobs_own_output(tmp_path):
+    write_inputs(tmp_path / "inputs", 2)
+    job = read_job(job_file(tmp_path, inputs='["**/*.csv", "**/*.parquet"]', output='"inputs/out"'))
+    assert run(job).exit_code == 0
+    again = run(job)
+    assert [o.source for o in again.outcomes] == ["inputs/wp_00.csv", "inputs/wp_01.csv"] and again.exit_code == 0
+
+
 def test_dataset_matches_the_library_and_rerun_skips(tmp_path):
     paths = write_inputs(tmp_path / "inputs", 4)
     job = read_job(job_file(tmp_path))
