@@ -70,6 +70,11 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
             robots[key] = _robot(out_dir, robot, run)
         bot = robots[key]
         traj = trajectory_from_segments(frame)
+        if traj.joint_names != bot.joint_names:
+            raise PtpError(
+                f"{out_dir / f'segments{part}.parquet'}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
+                f"robot {bot.name} has {', '.join(bot.joint_names)}"
+            )
         written = None if samples is None else samples.filter((pl.col("source") == source) & (pl.col("method") == method))
         times = None if written is None else np.unique(written["t"].to_numpy())
         accel = run.get("accel") or "paper"

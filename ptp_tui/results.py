@@ -143,10 +143,40 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
 
 
+def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
+    """Segments rows of one (source, method) that were cut short, edited or written by something else are a
+    user error naming the trajectory, not a crash or a NaN: every `column` present, typed and finite, every
+    segment holding one row per joint."""
+    what = "segments table"
+    if frame.height and {"source", "method"} <= set(frame.columns):
+        what = f"segments of {frame['source'][0]} ({frame['method'][0]})"
+    missing = [c for c in columns if c not in frame.columns]
+    if missing or frame.is_empty():
+        raise PtpError(f"{what}: {'missing column(s) ' + ', '.join(missing) if missing else 'no rows'}; plan it again")
+    wrong = [c for c in columns if frame.schema[c] != SEGMENT_SCHEMA[c]]
+    if wrong:
+        raise PtpError(f"{what}: column(s) {', '.join(wrong)} not of the segments schema's type; plan it again")
+    numbers = [c for c in columns if SEGMENT_SCHEMA[c] == pl.Float64]
+    if not frame.select(pl.all_horizontal(pl.col(numbers).is_finite().fill_null(False)).all()).item():
+        raise PtpError(f"{what}: empty, NaN or infinite values; plan it again")
+    n_j = int(frame["joint_index"].max()) + 1
+    n_s = int(frame["segment"].max()) + 1
+    cells = frame.select(pl.struct("segment", "joint_index").n_unique()).item()
+    if frame.height != n_s * n_j or cells != n_s * n_j or frame["segment"].min() != 0 or frame["joint_index"].min() != 0:
+        raise PtpError(f"{what}: {frame.height} rows, not one per segment and joint ({n_s} x {n_j}); plan it again")
+
+
+POINT_TO_POINT_COLUMNS = (
+    "source", "method", "segment", "joint", "joint_index", "q_start", "q_end", "dsf", "v_limit", "a_limit", "j_limit",
+    "vsf", "asf", "jsf", "max_joint", "planned_velocity", "planned_acceleration", "start_time", *PROFILE_COLUMNS.values(),
+)
+
+
 def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTrajectory:
     """Rebuild the exact trajectory of one (source, method) from its segments rows."""
-    if frame.height and frame["blend"][0] is not None:
+    if frame.height and "blend" in frame.columns and frame["blend"][0] is not None:
         return continuous_from_segments(frame)
+    check_segments(frame, POINT_TO_POINT_COLUMNS)
     frame = frame.sort("segment", "joint_index")
     n_j = int(frame["joint_index"].max()) + 1
     n_s = frame.height // n_j

@@ -235,3 +235,66 @@ def test_random_plan_robot_arguments(paper6, positions, config, accel, method):
     traj = only_ptp_error(lambda: plan_robot(paper6, positions, method, config, accel))
     if traj is not None:
         assert np.isfinite(traj.durations).all()
+
+
+JOB = ROOT / "jobs" / "paper6_table6.toml"
+
+
+@given(st.one_of(mutated(JOB.read_text()), toml_value_swapped(JOB.read_text())))
+def test_mutated_job_files(text):
+    from ptp_tui.jobs import read_job
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "job.toml"
+        path.write_text(text, encoding="utf-8", errors="surrogatepass")
+        only_ptp_error(lambda: read_job(path))
+
+
+def written_segments() -> pl.DataFrame:
+    """The segments rows `ptp plan` writes for Table 6 on paper6."""
+    from ptp_tui.results import segments_frame
+
+    robot = load_robot("paper6")
+    points = read_waypoints(TABLE6, robot.joint_names, robot.position_limits)
+    return segments_frame(plan_robot(robot, points.positions), str(TABLE6))
+
+
+SEGMENTS = written_segments()
+
+
+@st.composite
+def damaged_segments(draw) -> pl.DataFrame:
+    """Table 6's segments rows after a few kinds of damage: columns lost or retyped, rows lost, cells emptied."""
+    frame = SEGMENTS
+    for _ in range(draw(st.integers(1, 3))):
+        column = draw(st.sampled_from(frame.columns)) if frame.width else None
+        edit = draw(st.sampled_from(["drop column", "drop rows", "nan", "null", "text", "shuffle"]))
+        if column is None:
+            break
+        if edit == "drop column":
+            frame = frame.drop(column)
+        elif edit == "drop rows":
+            keep = draw(st.lists(st.booleans(), min_size=frame.height, max_size=frame.height))
+            frame = frame.filter(pl.Series(keep, dtype=pl.Boolean))
+        elif edit == "shuffle":
+            frame = frame.sample(fraction=1.0, shuffle=True, seed=draw(st.integers(0, 99)))
+        elif frame.height:
+            row = draw(st.integers(0, frame.height - 1))
+            hit = pl.int_range(pl.len()) == row
+            if edit == "text":
+                frame = frame.with_columns(pl.col(column).cast(pl.String))
+            elif edit == "null" or frame.schema[column] != pl.Float64:
+                frame = frame.with_columns(pl.when(hit).then(None).otherwise(pl.col(column)).alias(column))
+            else:
+                frame = frame.with_columns(pl.when(hit).then(float("nan")).otherwise(pl.col(column)).alias(column))
+    return frame
+
+
+@given(damaged_segments())
+def test_damaged_segments_tables(frame):
+    from ptp_tui.results import trajectory_from_segments
+
+    traj = only_ptp_error(lambda: trajectory_from_segments(frame))
+    if traj is not None:
+        state = traj.evaluate(np.concatenate([traj.phase_times(), traj.waypoint_times]))
+        assert np.isfinite(state.q).all() and np.isfinite(state.qd).all()

@@ -153,3 +153,27 @@ def test_same_inputs_give_identical_parquet_every_run(tmp_path):
     )
     assert seg_a.equals(seg_b) and smp_a.equals(smp_b)
     assert smp_a.height > 0 and seg_a.height == 2 * 8 * 6
+
+
+def test_batch_output_is_identical_with_any_worker_count(tmp_path):
+    """`ptp batch --workers 1` and `--workers 2` write the same values, row for row after sorting."""
+    from conftest import ROOT, TABLE6
+
+    bad = ROOT / "tests" / "data" / "bad"
+    inputs = [TABLE6, bad / "good_paper6.csv", bad / "tab_separated.csv", bad / "bom_semicolon_crlf.csv"]
+    tables = []
+    for workers in ("1", "2"):
+        out = tmp_path / f"w{workers}"
+        proc = subprocess.run(
+            [sys.executable, "-m", "ptp_tui", "batch", *map(str, inputs), "-r", "paper6", "-m", "proposed",
+             "-m", "reference", "--rate", "200", "--out", str(out), "--workers", workers],
+            capture_output=True, text=True, timeout=300,
+        )
+        assert proc.returncode == 0, proc.stderr
+        tables.append({
+            name: pl.read_parquet(out / f"{name}*.parquet").sort(keys)
+            for name, keys in (("segments", ["source", "method", "segment", "joint"]),
+                               ("samples", ["source", "method", "t", "joint"]))
+        })
+    for name in ("segments", "samples"):
+        assert tables[0][name].height > 0 and tables[0][name].equals(tables[1][name]), name

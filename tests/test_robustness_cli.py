@@ -418,6 +418,46 @@ def test_a_bad_input_in_a_job_is_recorded_and_the_others_still_run(tmp_path):
     assert "line 3, J2: 'abc' is not a number" in runs["error"][0]
 
 
+# ---- written results (ptp verify OUT_DIR): exit 2 ------------------------------------------------
+
+def written_segments() -> pl.DataFrame:
+    """The segments table `ptp plan --out` writes for good_paper6.csv on paper6."""
+    from ptp_tui.api import plan_robot
+    from ptp_tui.results import run_parameters, segments_frame
+    from ptp_tui.robot import load_robot
+    from ptp_tui.waypoints import read_waypoints
+
+    robot = load_robot("paper6")
+    points = read_waypoints(BAD / "good_paper6.csv", robot.joint_names, robot.position_limits)
+    return segments_frame(plan_robot(robot, points.positions), "good_paper6.csv", run_parameters(robot, None, "paper"))
+
+
+RESULTS = {
+    "no results in the folder": (None, "no segments*.parquet; `ptp verify` reads a folder"),
+    "not parquet": (b"PAR1 junk", "segments.parquet: cannot read as parquet"),
+    "a column missing": (lambda f: f.drop("t_jerk"), "segments of good_paper6.csv (proposed): missing column(s) t_jerk"),
+    "a column of the wrong type": (lambda f: f.with_columns(pl.col("q_start").cast(pl.String)),
+                                   "segments of good_paper6.csv (proposed): column(s) q_start not of the segments schema's type"),
+    "a NaN": (lambda f: f.with_columns(pl.lit(float("nan")).alias("t_acc")),
+              "segments of good_paper6.csv (proposed): empty, NaN or infinite values; plan it again"),
+    "rows missing": (lambda f: f.head(5), "(proposed) has joints J1, J2, J3, J4, J5; robot paper6 has J1, J2, J3, J4, J5, J6"),
+}
+
+
+@pytest.mark.parametrize("case", RESULTS)
+def test_damaged_results_folder(tmp_path, case):
+    damage, message = RESULTS[case]
+    folder = tmp_path / "results"
+    folder.mkdir()
+    if isinstance(damage, bytes):
+        (folder / "segments.parquet").write_bytes(damage)
+    elif damage is not None:
+        damage(written_segments()).write_parquet(folder / "segments.parquet")
+    before = digests(folder)
+    refused(ptp("verify", folder), 2, message)
+    assert digests(folder) == before
+
+
 # ---- the catalogue is the README's ---------------------------------------------------------------
 
 def catalogue() -> str:
@@ -431,7 +471,7 @@ def test_every_message_tested_here_is_in_the_readme_catalogue():
     messages = [m for _, _, m in WAYPOINT_FILES]
     messages += [m for _, m in PARQUET_FILES.values()] + [m for _, m in UR5E_SHEETS.values()]
     messages += [m for _, m in PAPER6_SHEETS.values()] + [m for _, m in FLAGS.values()]
-    messages += [m for _, m in JOB_FILES.values()]
+    messages += [m for _, m in JOB_FILES.values()] + [m for _, m in RESULTS.values()]
     section = catalogue()
     missing = [m for m in messages if m not in section]
     assert not missing, missing
