@@ -391,7 +391,6 @@ def test_every_view_renders_at_small_and_large_sizes(size, puma):
     [
         (["tui", str(TABLE6)], 2, "needs --robot"),
         (["tui", "no/such/place"], 1, "no such results folder"),
-        (["tui", str(ROOT / "tests")], 1, "no segments"),
         (["tui", "-c", "Z"], 2, "no configuration 'Z'"),
         (["tui", "-m", "fastest"], 2, "unknown"),
         (["tui", str(ROOT / "jobs"), "-r", "paper6"], 2, "--robot applies to a waypoint file"),
@@ -401,6 +400,11 @@ def test_tui_command_reports_bad_input_before_starting(args, code, words):
     result = runner.invoke(cli, args)
     assert result.exit_code == code
     assert words in result.output
+
+
+def test_tui_command_on_a_folder_without_results(tmp_path):
+    result = runner.invoke(cli, ["tui", str(tmp_path)])
+    assert result.exit_code == 1 and "no segments*.parquet under it" in result.output
 
 
 def test_tui_starts_in_a_pseudo_terminal_and_quits_with_q():
