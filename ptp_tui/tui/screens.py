@@ -4,49 +4,64 @@ from __future__ import annotations
 
 from typing import Callable
 
+from rich.console import Group
+from rich.table import Table
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
 from textual.screen import ModalScreen
-from textual.widgets import Input, Label, Markdown, Static
+from textual.widgets import Input, Label, Static
 
 from ptp_tui.errors import PtpError
 
-HELP = """\
-# Keys
+KEYS = (
+    ("1 to 5", "the views Browse, Joints, Plot, Compare, What-if"),
+    ("[  ]", "previous / next segment"),
+    ("{  }", "previous / next trajectory"),
+    ("p v a k", "plot position, velocity, acceleration, jerk"),
+    ("t", "plot joint torque (robots with a dynamic model)"),
+    ("j  J", "plot the next / previous joint, then all joints again"),
+    ("w", "what-if: method, configuration, acceleration mode, torque margin, accel time; in a number "
+          "field enter applies, up and down step"),
+    ("r", "undo every what-if change of the trajectory"),
+    ("s", "save the trajectory into a folder (segments.parquet, samples.parquet, verify.parquet)"),
+    ("o", "open a results folder, or a waypoint file planned on the current robot"),
+    ("tab", "next table or field of a view"),
+    ("?  escape", "this help / close it"),
+    ("q", "quit"),
+)
+COLUMNS = (
+    ("max", "the joint with the largest displacement in the segment; it is planned as a double-S profile "
+            "and every other joint follows it in proportion (paper Section V)"),
+    ("DSF", "displacement scale factor: the joint's displacement over the max joint's (eq. 18)"),
+    ("VSF ASF JSF", "velocity, acceleration and jerk scale factors (eqs. 19 to 21): how much the max joint's "
+                    "limit must shrink so this joint stays within its own; yellow below 1, the joint binds"),
+    ("VSF_o ...", "the smallest factor of all joints, the one applied (operational)"),
+    ("limited by", "which joint's velocity (v), acceleration (a) and jerk (j) limit the profile actually reaches"),
+    ("v a j lim", "the limits the method planned against in that segment (the reference method uses the "
+                  "smallest limit of all joints, Section VII)"),
+    ("τ/rated", "the segment's largest joint torque (inverse dynamics with friction) over rated torque; "
+                "red above 100 %"),
+    ("end q' q'' dev", "continuous method: the velocity, acceleration and deviation with which the motion "
+                       "passes the waypoint that ends the segment"),
+    ("top line", "the trajectory, its total time, its verification (every limit and, with a dynamic model, "
+                 "every torque checked along the whole motion) and the chosen segment"),
+    ("plot", "the chosen segment lies between two vertical lines; dotted lines are the limits"),
+    ("was", "in the trajectory list: the run carries what-if changes; its time as opened"),
+)
 
-- `1` to `5`: the views Browse, Joints, Plot, Compare, What-if
-- `[` `]`: previous / next segment; `{` `}`: previous / next trajectory
-- `p` `v` `a` `k`: plot position, velocity, acceleration, jerk; `t`: joint torque (dynamic model)
-- `j` `J`: plot the next / previous joint, then all joints again
-- `w`: what-if (method, configuration, acceleration mode, torque margin, accel time); in its number
-  fields `enter` applies, `up` `down` step; `r` undoes every what-if change of the trajectory
-- `s`: save the trajectory into a folder (segments.parquet, samples.parquet, verify.parquet)
-- `o`: open a results folder, or a waypoint file planned on the current robot
-- `tab`: next table or field of a view; `?`: this help (`escape` closes it); `q`: quit
 
-# What the columns mean
-
-- **max**: the joint with the largest displacement in the segment; it is planned as a
-  double-S profile and every other joint follows it in proportion (paper Section V).
-- **DSF**: displacement scale factor, the joint's displacement over the max joint's (eq. 18).
-- **VSF, ASF, JSF**: velocity, acceleration and jerk scale factors (eqs. 19 to 21): how much the
-  max joint's limit must shrink so this joint stays within its own. Yellow: below 1, the joint
-  binds the segment.
-- **VSF_o, ASF_o, JSF_o**: the smallest factor of all joints, the one applied (operational).
-- **limited by**: which joint's velocity (v), acceleration (a) and jerk (j) limit the profile
-  actually reaches.
-- **v lim, a lim, j lim**: the limits the method planned against in that segment (the
-  reference method uses the smallest limit of all joints, Section VII).
-- **τ/rated**: the largest joint torque of the segment (inverse dynamics with friction) over the
-  rated torque, for robots with a dynamic model; red above 100 %.
-- **end q', end q'', end dev** (continuous method): the velocity, acceleration and deviation
-  with which the motion passes the waypoint that ends the segment.
-- The line under the title: the trajectory, its total time, its verification (every limit and,
-  with a dynamic model, every torque checked along the whole motion) and the chosen segment.
-- The plot marks the chosen segment between two vertical lines; dotted lines are the limits.
-- "was" in the trajectory list: the run carries what-if changes; its time as opened.
-"""
+def help_text() -> Group:
+    """The keys and the glossary as two borderless two-column tables."""
+    tables = []
+    for title, rows in (("Keys", KEYS), ("What the columns mean", COLUMNS)):
+        table = Table(box=None, show_header=False, title=title, title_style="bold", title_justify="left", expand=True)
+        table.add_column(style="bold cyan", no_wrap=True)
+        table.add_column(ratio=1)
+        for key, text in rows:
+            table.add_row(key, text)
+        tables.append(table)
+    return Group(tables[0], "", tables[1])
 
 
 class HelpScreen(ModalScreen[None]):
@@ -56,7 +71,7 @@ class HelpScreen(ModalScreen[None]):
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="help"):
-            yield Markdown(HELP)
+            yield Static(help_text())
 
 
 class PathPrompt(ModalScreen[str | None]):
