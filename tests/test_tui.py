@@ -367,20 +367,20 @@ def test_app_help_screen_opens_and_closes():
     drive(example(), steps)
 
 
-@pytest.mark.parametrize("size", [(80, 24), (160, 48)])
-def test_every_view_renders_at_small_and_large_sizes(size, puma):
-    async def steps(app, pilot):
-        for key in "12345":
-            await pilot.press(key)
-            await pilot.pause()
-            assert app.query_one("TabbedContent").active == ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")[int(key) - 1]
-        wide = app.query_one("#browse-plot").display
-        assert wide == (size == (160, 48))
-        await pilot.resize_terminal(*((80, 24) if wide else (160, 48)))
-        await pilot.pause()
-        assert app.query_one("#browse-plot").display == (not wide)  # the dashboard follows the terminal
+def test_every_view_renders_at_80x24_and_160x48_and_follows_a_resize(puma):
+    views = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
 
-    drive(on_puma(puma), steps, size)
+    async def steps(app, pilot):
+        for size, wide in (((80, 24), False), ((160, 48), True)):
+            await pilot.resize_terminal(*size)
+            await pilot.pause()
+            assert app.query_one("#browse-plot").display == wide  # the Browse dashboard from 140x40
+            for key, view in zip("12345", views):
+                await pilot.press(key)
+                await pilot.pause()
+                assert app.query_one("TabbedContent").active == view
+
+    drive(on_puma(puma), steps)
 
 
 # -- the command ------------------------------------------------------------------------------
