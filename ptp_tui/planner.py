@@ -10,7 +10,7 @@ every segment on the smallest limits of all joints.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,6 +24,7 @@ METHODS = ("proposed", "reference")
 # (durations stay below MAX_STEP / LIMIT_RANGE[0] = 1e20 s); they are far wider than any robot's.
 MAX_STEP = 1e10  # rad (or m): the largest step between consecutive waypoints
 LIMIT_RANGE = (1e-10, 1e10)  # velocity, acceleration and jerk limits, rad/s, rad/s^2, rad/s^3 (or m/...)
+ROW_LOOP = 256  # rows from which row_reduce loops over columns instead of reducing each row
 
 
 @dataclass(frozen=True)
@@ -151,8 +152,8 @@ def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> 
     lim_j = limit[rows, np.maximum(max_joint, 0)][:, None]
     demand = lim_j * np.abs(dsf)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        factor = np.where(demand > limit, limit / demand, 1.0)
-    return factor
+        # limit / demand >= 1 exactly where demand <= limit (division rounds correctly), inf where demand is 0
+        return np.minimum(limit / demand, 1.0)
 
 
 def check_domain(delta: np.ndarray, limits: SegmentLimits, names: tuple[str, ...]) -> None:
@@ -195,13 +196,44 @@ def plan(
     return assemble(waypoints, tuple(joint_names), method, plan_segments(delta, planning))
 
 
+@dataclass(frozen=True)
+class TrajectoryBatch:
+    """Many independent trajectories planned together (`plan_many`): the per-segment arrays of all of them
+    and each one's rows in them. Indexing or iterating gives each as a Trajectory of views, built on demand."""
+
+    joint_names: tuple[str, ...]
+    method: str
+    waypoints: tuple[np.ndarray, ...]  # each path's (n_points, n_joints)
+    rows: tuple[slice, ...]  # each path's segments in `segments`
+    segments: dict[str, Any]  # plan_segments of every segment of every path
+    shifted: np.ndarray  # (n_segments,) durations moved one segment later, 0 at the start of every path
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def __iter__(self) -> Iterator[Trajectory]:
+        return (self[i] for i in range(len(self)))
+
+    def __getitem__(self, i: int) -> Trajectory:
+        r, s = self.rows[i], self.segments
+        lim, used = s["limits"], s["planned"]
+        return Trajectory(
+            joint_names=self.joint_names, waypoints=self.waypoints[i], method=self.method,
+            limits=SegmentLimits(lim.velocity[r], lim.acceleration[r], lim.jerk[r]), max_joint=s["max_joint"][r],
+            dsf=s["dsf"][r], vsf=s["vsf"][r], asf=s["asf"][r], jsf=s["jsf"][r],
+            planned=SegmentLimits(used.velocity[r], used.acceleration[r], used.jerk[r]), profiles=s["profiles"].take(r),
+            start_times=np.add.accumulate(self.shifted[r]),  # the sums plan's cumsum makes, restarting at 0
+        )
+
+
 def plan_many(
     paths: Sequence[np.ndarray],
     limits: Sequence[SegmentLimits],
     joint_names: tuple[str, ...],
     method: str = "proposed",
-) -> list[Trajectory]:
-    """Plan many independent waypoint arrays (a batch of files) at once; each result is what `plan` gives for it.
+) -> TrajectoryBatch:
+    """Plan many independent waypoint arrays (a batch of files) at once; trajectory i is what `plan` gives for
+    paths[i] under limits[i], bit for bit.
 
     The segments of all paths go through the arithmetic together, so a path costs a few
     slices instead of a planner call. A step or limit outside the planner's range raises
@@ -212,25 +244,31 @@ def plan_many(
     if len(paths) != len(limits):
         raise ValueError(f"{len(paths)} waypoint arrays but {len(limits)} limits")
     if not paths:
-        return []
-    points = [np.asarray(w, float) for w in paths]
+        return TrajectoryBatch(names, method, (), (), {}, np.zeros(0))
+    points = tuple(np.asarray(w, float) for w in paths)
+    sizes = np.array([w.shape[0] for w in points])
+    if (sizes < 1).any():
+        raise ValueError("every path needs at least one waypoint")
     with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
-        deltas = [np.diff(w, axis=0) for w in points]
-    delta = np.concatenate(deltas)
+        delta = np.delete(np.diff(np.concatenate(points), axis=0), np.cumsum(sizes)[:-1] - 1, axis=0)
     planning = SegmentLimits(*(np.concatenate(x) for x in zip(*(lim.quantities() for lim in limits))))
     planning = planning.smallest() if method == "reference" else planning
-    rows = [slice(end - d.shape[0], end) for d, end in zip(deltas, np.cumsum([d.shape[0] for d in deltas]))]
+    ends = np.cumsum(sizes - 1)
+    rows = tuple(slice(int(end) - int(n) + 1, int(end)) for n, end in zip(sizes, ends))
     try:
         check_domain(delta, planning, names)
     except PtpError:
-        for i, (d, r) in enumerate(zip(deltas, rows)):
+        for i, r in enumerate(rows):
             try:
-                check_domain(d, take(planning, r), names)
+                check_domain(delta[r], SegmentLimits(*(x[r] for x in planning.quantities())), names)
             except PtpError as exc:
                 raise PtpError(f"input {i + 1}: {exc}") from None
         raise
-    flat = plan_segments(delta, planning)
-    return [assemble(w, names, method, {k: take(v, r) for k, v in flat.items()}) for w, r in zip(points, rows)]
+    segments = plan_segments(delta, planning)
+    shifted = np.concatenate([[0.0], segments["profiles"].duration[:-1]])
+    starts = ends[:-1]
+    shifted[starts[starts < shifted.size]] = 0.0
+    return TrajectoryBatch(names, method, points, rows, segments, shifted[: delta.shape[0]])
 
 
 def check_method(method: str) -> None:
@@ -241,29 +279,35 @@ def check_method(method: str) -> None:
 def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> dict[str, Any]:
     """The per-segment fields of a Trajectory for displacements `delta` (n_seg, n_joints) under `planning`."""
     size = np.abs(delta)
-    moving = size.max(axis=1, initial=0.0) > 0.0
+    moving = row_reduce(np.maximum, size) > 0.0
     max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
     rows = np.arange(delta.shape[0])
     d_max = delta[rows, np.maximum(max_joint, 0)] if delta.size else np.zeros(0)
     dsf = np.where(moving[:, None], delta / np.where(moving, d_max, 1.0)[:, None], 0.0)
 
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
-    used = [lim[rows, np.maximum(max_joint, 0)] * f.min(axis=1) for lim, f in zip(planning.quantities(), factors)]
+    used = [lim[rows, np.maximum(max_joint, 0)] * row_reduce(np.minimum, f) for lim, f in zip(planning.quantities(), factors)]
     return {
         "limits": planning, "max_joint": max_joint, "dsf": dsf, "vsf": factors[0], "asf": factors[1],
         "jsf": factors[2], "planned": SegmentLimits(*(u[:, None] for u in used)), "profiles": plan_profiles(d_max, *used),
     }
 
 
-def take(value: Any, rows: slice) -> Any:
-    """The given segments of one per-segment field (an array, SegmentLimits or Profiles)."""
-    if isinstance(value, SegmentLimits):
-        return SegmentLimits(*(x[rows] for x in value.quantities()))
-    return value.take(rows) if isinstance(value, Profiles) else value[rows]
+def row_reduce(ufunc: np.ufunc, x: np.ndarray) -> np.ndarray:
+    """ufunc.reduce over each row of x (n, n_joints): on many rows column by column, which gives the same
+    values several times faster for the few columns of a robot (numpy reduces many short rows slowly)."""
+    if not x.shape[1]:
+        return np.zeros(x.shape[0])
+    if x.shape[0] < ROW_LOOP:
+        return ufunc.reduce(x, axis=1)
+    out = x[:, 0].copy()
+    for i in range(1, x.shape[1]):
+        ufunc(out, x[:, i], out=out)
+    return out
 
 
-def assemble(waypoints: np.ndarray, joint_names: tuple[str, ...], method: str, fields: dict[str, Any]) -> Trajectory:
+def assemble(waypoints: np.ndarray, joint_names: tuple[str, ...], method: str, parts: dict[str, Any]) -> Trajectory:
     """The Trajectory through `waypoints` from its per-segment fields, segments one after the other."""
-    durations = fields["profiles"].duration
+    durations = parts["profiles"].duration
     starts = np.concatenate([[0.0], np.cumsum(durations)[:-1]]) if len(durations) else np.zeros(0)
-    return Trajectory(joint_names=joint_names, waypoints=waypoints, method=method, start_times=starts, **fields)
+    return Trajectory(joint_names=joint_names, waypoints=waypoints, method=method, start_times=starts, **parts)

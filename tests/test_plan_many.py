@@ -72,7 +72,7 @@ def test_an_out_of_range_step_names_the_input_and_what_plan_says():
 
 
 def test_no_paths_and_mismatched_limits():
-    assert plan_many([], [], NAMES) == []
+    assert len(plan_many([], [], NAMES)) == 0 and list(plan_many([], [], NAMES)) == []
     with pytest.raises(ValueError, match="2 waypoint arrays but 1 limits"):
         plan_many([np.zeros((2, 6))] * 2, [SegmentLimits(*(np.ones((1, 6)),) * 3)], NAMES)
     with pytest.raises(ValueError, match="unknown method"):

@@ -3,7 +3,11 @@
 Every problem is a rest-to-rest 6-DOF segment between random waypoints under random
 per-segment, per-joint limits (benchlib). ptp_tui plans n segments in one `planner.plan`
 call; ruckig (its Python bindings) runs `Ruckig.calculate` once per segment on inputs built
-beforehand, so only the calculation is timed. Best of several runs each.
+beforehand, so only the calculation is timed. Best of several runs each. Then a batch of
+files: the same segments cut into paths of 4 to 19 segments (files of 5 to 20 waypoints),
+planned with one `plan` call per path, and with one `planner.plan_many` call for all (its
+arrays of every segment's profile; then also one Trajectory object per path taken from it).
+Times are CPU seconds of this process (benchlib.best_time).
 
     python tests/benchmarks/bench_planning.py [--segments 100000] [--json PATH]
 """
@@ -15,9 +19,10 @@ import argparse
 import numpy as np
 
 from benchlib import JOINTS, best_time, random_limits, random_path, report, ruckig_durations, ruckig_inputs
-from ptp_tui.planner import plan
+from ptp_tui.planner import SegmentLimits, plan, plan_many
 
 SIZES = (1, 10, 100, 1_000, 10_000, 100_000)  # segments per planner.plan call
+FILE_SEGMENTS = (4, 19)  # fewest and most segments per path of the batch of files
 SEED = 7
 MIN_SECONDS = 0.2  # each timed run repeats a call until it has done about this much work
 
@@ -36,6 +41,17 @@ def ptp_rate(waypoints: np.ndarray, limits, n: int, per_call: float | None) -> f
     return n * calls / best_time(run, 5)
 
 
+def split_paths(rng: np.random.Generator, waypoints: np.ndarray, limits: SegmentLimits) -> tuple[list, list]:
+    """The chain's segments cut into consecutive paths of FILE_SEGMENTS segments, with their limits."""
+    paths, parts, k = [], [], 0
+    while k + FILE_SEGMENTS[1] <= len(waypoints) - 1:
+        n = int(rng.integers(FILE_SEGMENTS[0], FILE_SEGMENTS[1] + 1))
+        paths.append(waypoints[k : k + n + 1])
+        parts.append(SegmentLimits(*(x[k : k + n] for x in limits.quantities())))
+        k += n
+    return paths, parts
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--segments", type=int, default=max(SIZES), help="segments ruckig plans (and the largest batch)")
@@ -52,12 +68,23 @@ def main() -> None:
     for n in (s for s in SIZES if s <= n_total):
         first = best_time(lambda: plan(waypoints[: n + 1], type(limits)(*(x[:n] for x in limits.quantities())), JOINTS), 3)
         rate = ptp_rate(waypoints, limits, n, first)
-        rows.append({"segments_per_call": n, "ptp_tui_segments_per_s": rate, "ruckig_segments_per_s": ruckig,
+        rows.append({"mode": "plan", "segments_per_call": n, "ptp_tui_segments_per_s": rate, "ruckig_segments_per_s": ruckig,
                      "ratio": rate / ruckig, "ptp_tui_us_per_call": 1e6 * n / rate})
-    columns = {"segments_per_call": ",d", "ptp_tui_segments_per_s": ",.0f", "ruckig_segments_per_s": ",.0f",
+    paths, parts = split_paths(rng, waypoints, limits)
+    n_files = sum(len(p) - 1 for p in paths)
+    per_path = best_time(lambda: [plan(p, lim, JOINTS) for p, lim in zip(paths, parts)], 3)
+    together = best_time(lambda: plan_many(paths, parts, JOINTS), 3)
+    objects = best_time(lambda: list(plan_many(paths, parts, JOINTS)), 3)
+    modes = (("plan per path", per_path), ("plan_many", together), ("plan_many, then a Trajectory per path", objects))
+    for label, seconds in modes:
+        rows.append({"mode": f"{len(paths):,} paths: {label}", "segments_per_call": None if label == modes[0][0] else n_files,
+                     "ptp_tui_segments_per_s": n_files / seconds, "ruckig_segments_per_s": ruckig,
+                     "ratio": n_files / seconds / ruckig, "ptp_tui_us_per_call": 1e6 * seconds})
+    columns = {"mode": "", "segments_per_call": ",d", "ptp_tui_segments_per_s": ",.0f", "ruckig_segments_per_s": ",.0f",
                "ratio": ".2f", "ptp_tui_us_per_call": ",.1f"}
     extra = {"seed": SEED, "ruckig_segments": n_total, "ruckig_seconds": ruckig_seconds,
-             "target": "ratio >= 5 at the largest batch", "met": rows[-1]["ratio"] >= 5.0}
+             "target": "ratio >= 5 for batches (largest plan call, plan_many)",
+             "met": min(r["ratio"] for r in rows if r["segments_per_call"] == max(SIZES) or r["mode"].endswith("plan_many")) >= 5.0}
     report("planning", f"Planning speed: ptp_tui planner.plan (n segments per call) vs ruckig Ruckig.calculate "
            f"per segment, {n_total:,} random 6-DOF problems", rows, columns, extra, args.json)
 

@@ -46,12 +46,16 @@ def random_path(rng: np.random.Generator, n_segments: int, n_joints: int = 6) ->
 
 
 def best_time(action: Callable[[], Any], repeats: int) -> float:
-    """The fastest of `repeats` wall-clock runs of `action`, in seconds."""
+    """The fastest of `repeats` runs of `action`, in seconds of this process's CPU time.
+
+    CPU time rather than wall time, so that other work on a shared machine does not count;
+    the code timed here runs on one thread, where the two agree on an idle machine.
+    """
     best = np.inf
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         action()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best
 
 
