@@ -493,26 +493,30 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
     task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
         pending: set[Future] = set()
-        for item in batch.inputs:
-            outcome = None if force else skipped(batch, item)
-            if outcome is None:
-                pending.add(pool.submit(run_input, task, item, True))  # checked just now: plan it
-            else:
-                outcomes.append(outcome)
-                report(outcome)
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in done:
-                outcomes.append(future.result())
-                report(outcomes[-1])
-            if fail_fast and any(o.status == "error" for o in outcomes):
-                for future in pending:
-                    future.cancel()
-                finished = [f for f in pending if not f.cancelled()]
-                for future in finished:
+        try:
+            for item in batch.inputs:
+                outcome = None if force else skipped(batch, item)
+                if outcome is None:
+                    pending.add(pool.submit(run_input, task, item, True))  # checked just now: plan it
+                else:
+                    outcomes.append(outcome)
+                    report(outcome)
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
                     outcomes.append(future.result())
                     report(outcomes[-1])
-                return outcomes, len(outcomes) == len(batch.inputs)
+                if fail_fast and any(o.status == "error" for o in outcomes):
+                    for future in pending:
+                        future.cancel()
+                    finished = [f for f in pending if not f.cancelled()]
+                    for future in finished:
+                        outcomes.append(future.result())
+                        report(outcomes[-1])
+                    return outcomes, len(outcomes) == len(batch.inputs)
+        except KeyboardInterrupt:  # Ctrl-C: drop the queued inputs (waiting only for those being planned)
+            pool.shutdown(cancel_futures=True)  # here, not on leaving `with`, which would plan every queued one
+            raise
     return outcomes, True
 
 
@@ -604,4 +608,3 @@ def direct_job(
         config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=_rate("ptp batch", rate),
         degrees=degrees, verify=verify, blend=blend, tolerance=tolerance,
     )
-

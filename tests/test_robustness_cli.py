@@ -6,6 +6,7 @@ folder, job file), 130 for Ctrl-C. Robot folders with one mistake are made from 
 """
 
 import hashlib
+import os
 import re
 import shutil
 import signal
@@ -416,6 +417,31 @@ def test_a_bad_input_in_a_job_is_recorded_and_the_others_still_run(tmp_path):
     runs = pl.read_parquet(tmp_path / "out" / "runs.parquet").sort("source")
     assert runs["status"].to_list() == ["error", "ok"]
     assert "line 3, J2: 'abc' is not a number" in runs["error"][0]
+
+
+def test_ctrl_c_stops_a_batch_soon_leaving_only_whole_files(tmp_path):
+    """Ctrl-C in a terminal reaches the whole process group: the batch and its workers stop, queued inputs
+    are dropped, and every file left is a complete parquet table (the next run plans the rest)."""
+    rng = np.random.default_rng(9)
+    (tmp_path / "wp").mkdir()
+    for i in range(40):
+        np.savetxt(tmp_path / "wp" / f"w{i:02d}.csv", rng.uniform(-3, 3, (300, 6)), delimiter=",",
+                   header="J1,J2,J3,J4,J5,J6", comments="")
+    out = tmp_path / "out"
+    args = ["batch", str(tmp_path / "wp" / "*.csv"), "-r", "paper6", "--rate", "10", "--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen([sys.executable, "-m", "ptp_tui", *args], stderr=subprocess.PIPE, stdout=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    assert "job batch: 40 inputs" in proc.stderr.readline()
+    time.sleep(2.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    parts = sorted(out.glob("segments-*.parquet"))
+    assert len(parts) < 40, "the queued inputs were planned after Ctrl-C"
+    assert not list(out.glob(".*.tmp"))
+    for table in out.glob("*.parquet"):
+        pl.read_parquet(table)
 
 
 # ---- written results (ptp verify OUT_DIR): exit 2 ------------------------------------------------
