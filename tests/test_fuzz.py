@@ -225,6 +225,25 @@ def test_random_planner_parameters_plan_finite_or_raise_ptp_error(params):
         assert np.isfinite(x).all()
 
 
+@given(st.lists(planner_parameters(), min_size=1, max_size=4))
+def test_random_batches_for_plan_many(batch):
+    from ptp_tui.planner import plan_many
+
+    n_j = batch[0][0].shape[1]
+    batch = [(wp, lim) for wp, lim, _ in batch if wp.shape[1] == n_j]
+    trajs = only_ptp_error(lambda: plan_many([wp for wp, _ in batch], [lim for _, lim in batch], tuple("abcd"[:n_j])))
+    for traj in trajs or []:
+        assert np.isfinite(traj.durations).all()
+        assert np.isfinite(traj.evaluate(traj.phase_times()).qd).all()
+
+
+@given(st.lists(st.sampled_from([*"0123456789.,%-+e ", "nan", "inf", "x"]), max_size=12).map("".join))
+def test_random_zone_tolerances(text):
+    from ptp_tui.zone import parse_zone
+
+    only_ptp_error(lambda: parse_zone(text))
+
+
 @given(
     hnp.arrays(float, (3, 6), elements=st.floats(-1e6, 1e6)),
     st.text(max_size=3) | st.none(),
