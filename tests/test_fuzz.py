@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from conftest import ROOT, TABLE6
+from ptp_tui.api import METHODS as PLAN_ROBOT_METHODS
 from ptp_tui.api import plan_robot
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import METHODS, SegmentLimits, plan
@@ -246,9 +247,9 @@ def test_random_zone_tolerances(text):
 
 @given(
     hnp.arrays(float, (3, 6), elements=st.floats(-1e6, 1e6)),
-    st.text(max_size=3) | st.none(),
-    st.text(max_size=8),
-    st.sampled_from(METHODS),
+    st.none() | st.sampled_from(["A", "B", "C"]) | st.text(max_size=3),
+    st.sampled_from(["paper", "coupled"]) | st.text(max_size=8),
+    st.sampled_from(PLAN_ROBOT_METHODS),
 )
 def test_random_plan_robot_arguments(paper6, positions, config, accel, method):
     traj = only_ptp_error(lambda: plan_robot(paper6, positions, method, config, accel))
