@@ -38,7 +38,8 @@ PHASES = 7
 BLENDS = ("through", "zone")
 MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
 EPS = 1e-12  # s: smallest change of time the search counts as a gain
-SNAP = 1e-13  # relative to the absolute time: closer than this to a phase boundary is on it
+SNAP = 1e-14  # relative to the absolute time: closer than this to a phase boundary is on it
+SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's longest phase
 GRID = 9  # candidates per line search, before refinement
 REFINE = 3  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
@@ -77,6 +78,9 @@ class Motions:
 
         At a phase boundary (within rounding, `SNAP`) the jerk is the one after it, or
         with `left` the one before it, so that blended motions are summed on one side.
+        A joint whose phases end before the motion does holds its end state (jerk 0).
+        The time within the picked phase is clamped to it, so a limit held in one phase
+        is never exceeded by extrapolating a neighbouring phase across rounding.
         """
         k = np.asarray(k, int)
         tau = np.asarray(tau, float)
@@ -84,16 +88,16 @@ class Motions:
         tau = np.clip(tau, 0.0, self.duration[k][:, None])
         starts, p, v, a = (x[k] for x in self.phase_states)
         snap = (SNAP * (1.0 + np.abs(self.end[k])))[:, None, None]
-        bounds = starts[..., 1:PHASES]
+        bounds = starts[..., 1:]
         after = tau[..., None] > bounds + snap if left else tau[..., None] >= bounds - snap
-        phase = after.sum(axis=-1)
-        pick = phase[..., None]
+        pick = after.sum(axis=-1)[..., None]  # 0..6 inside a phase, 7 after the joint's last one
 
         def take(x: np.ndarray) -> np.ndarray:
             return np.take_along_axis(x, pick, axis=-1)[..., 0]
 
-        dt = tau - take(starts)
-        jerk, acc, vel = take(self.j[k]), take(a), take(v)
+        pad = self.j[k].shape[:-1] + (1,)
+        dt = np.clip(tau - take(starts), 0.0, take(np.concatenate([self.t[k], np.full(pad, np.inf)], axis=-1)))
+        jerk, acc, vel = take(np.concatenate([self.j[k], np.zeros(pad)], axis=-1)), take(a), take(v)
         q = take(p) + dt * (vel + dt * (acc / 2.0 + dt * jerk / 6.0))
         return q, vel + dt * (acc + dt * jerk / 2.0), acc + dt * jerk, jerk
 
@@ -348,7 +352,7 @@ class SegmentSolver:
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
         try:
             result = self.otg.calculate(inp, self.out)
-        except self.ruckig.RuckigError:
+        except (self.ruckig.RuckigError, ValueError):  # the binding raises ValueError for some error codes
             return False
         if result != self.ruckig.Result.Working:
             return False
@@ -367,7 +371,7 @@ class SegmentSolver:
         if not self.solve(k, v0, a0, v1, a1):
             return None
         profiles = self.out.profiles[0]
-        t = np.array([p.t for p in profiles])
+        t = without_slivers(np.array([p.t for p in profiles]))
         j = np.array([p.j for p in profiles])
         start = (self.waypoints[k], np.asarray(v0, float), np.asarray(a0, float))
         j = exact_jerks(*start, t, j, (self.waypoints[k + 1], np.asarray(v1, float), np.asarray(a1, float)))
@@ -384,6 +388,19 @@ class SegmentSolver:
     def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
         """Whether the `accept` check (if any) approves the piece's motion from (p0, v0, a0)."""
         return self.accept is None or self.accept(piece.samples(p0, v0, a0))
+
+
+def without_slivers(t: np.ndarray) -> np.ndarray:
+    """Phase durations (n_joints, 7) with every phase shorter than `SLIVER` folded into the joint's longest one.
+
+    ruckig leaves such slivers (4.8e-14 s at 1e6 rad/s^3) where rounding left a residue;
+    no sampling resolves them, and `exact_jerks` makes the end state exact without them.
+    """
+    sliver = (t > 0.0) & (t < SLIVER)
+    out = np.where(sliver, 0.0, t)
+    longest = out.argmax(axis=1)
+    out[np.arange(len(t)), longest] += np.where(sliver, t, 0.0).sum(axis=1)
+    return out
 
 
 def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:

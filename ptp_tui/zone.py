@@ -26,6 +26,7 @@ from ptp_tui.planner import SegmentLimits, State, Trajectory
 LEVELS = 64  # overlap steps per corner, each 1/LEVELS of half the shorter segment
 SAMPLES = 65  # instants across the overlap where the closest approach is looked for
 DENSE = 257  # instants across the overlap at which an `accept` check (torque) sees the blend
+COINCIDE = 1e-8  # s: phase boundaries of two blended motions closer than this count as simultaneous
 
 
 @dataclass(frozen=True)
@@ -125,7 +126,8 @@ def corner(
     half = 0.5 * min(rest.duration[k - 1], rest.duration[k])
     overlaps = half * np.arange(LEVELS, 0, -1) / LEVELS
     cap = tuple(np.minimum(x[k - 1], x[k]) for x in limits.quantities())
-    overlaps = overlaps[window_peaks(rest, k, overlaps).within(cap, *position_limits).all(axis=-1)]
+    fits = window_peaks(rest, k, overlaps).within(cap, *position_limits).all(axis=-1)
+    overlaps = overlaps[fits & ~coincident(rest, k, overlaps)]
     if not overlaps.size:
         return 0.0, 0.0
     fractions = np.linspace(0.0, 1.0, SAMPLES)
@@ -148,6 +150,21 @@ def blend_state(rest: Motions, k: int, overlap: np.ndarray, tau: np.ndarray) -> 
     before = rest.at(np.full(n, k - 1), rest.duration[k - 1] - overlap + tau)
     after = rest.at(np.full(n, k), tau)
     return State(before[0] + after[0] - rest.p0[k], *(b + a for b, a in zip(before[1:], after[1:])))
+
+
+def coincident(rest: Motions, k: int, overlaps: np.ndarray) -> np.ndarray:
+    """Per overlap, whether a joint that moves in both segments changes jerk in both at once (within `COINCIDE`).
+
+    There two large jerks can cancel: the sum is then exact only to (jerk x rounding of
+    the time), which nothing in the summed motion would show; such overlaps are skipped.
+    """
+    starts = rest.phase_states[0]
+    shift = (rest.duration[k - 1] - overlaps)[:, None, None]
+    tail = starts[k - 1] - shift  # motion k-1's boundaries in motion k's time, (n_o, n_j, 8)
+    inside = (tail > -COINCIDE) & (tail < overlaps[:, None, None] + COINCIDE)
+    close = np.abs(tail[..., :, None] - starts[k][None, :, None, :]).min(axis=-1) < COINCIDE
+    moves = (np.abs(rest.j[k - 1]).max(axis=-1) > 0) & (np.abs(rest.j[k]).max(axis=-1) > 0)
+    return (inside & close & moves[None, :, None]).any(axis=(1, 2))
 
 
 def window_peaks(rest: Motions, k: int, overlaps: np.ndarray):

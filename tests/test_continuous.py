@@ -111,6 +111,35 @@ def test_a_larger_zone_is_never_slower(robots, data):
     assert all(b <= a for a, b in zip(times[len(fractions) :], times[len(fractions) + 1 :]))
 
 
+def log_uniform(low: float, high: float) -> st.SearchStrategy[float]:
+    return st.floats(np.log10(low), np.log10(high)).map(lambda e: float(10.0**e))
+
+
+@st.composite
+def extreme_problems(draw):
+    """Steps of 1e-9 to 10 rad (or none) beside each other, limits of 1e-3 to 1e6 (velocity from 0.1) with wide
+    ratios between joints; motions stay under a few hundred seconds, which verification samples at 1 kHz."""
+    n_j, n_seg = draw(st.integers(1, 4)), draw(st.integers(1, 4))
+    step = st.tuples(st.sampled_from([-1.0, 1.0]), log_uniform(1e-9, 10.0)).map(lambda p: p[0] * p[1]) | st.just(0.0)
+    steps = draw(hnp.arrays(float, (n_seg, n_j), elements=step))
+    waypoints = np.vstack([np.zeros(n_j), np.cumsum(steps, axis=0)])
+    low = (0.1, 1e-3, 1e-3)
+    limits = [np.tile(draw(hnp.arrays(float, n_j, elements=log_uniform(x, 1e6))), (n_seg, 1)) for x in low]
+    return waypoints, SegmentLimits(*limits)
+
+
+@settings(max_examples=max(10, EXAMPLES // 2))
+@given(problem=extreme_problems(), blend=st.sampled_from(["through", "zone"]))
+def test_extreme_problems_verify_and_are_never_slower(paper6, problem, blend):
+    waypoints, limits = problem
+    n_j = waypoints.shape[1]
+    robot = replace(paper6, joints=paper6.joints[:n_j])  # unbounded joints, no model: limits come from `limits`
+    traj = plan_continuous(waypoints, limits, robot.joint_names, None, blend, Zone(fraction=0.2))
+    report = verify(traj, robot, limits, waypoint_tolerance=1e-9 * (1 + np.abs(waypoints)).max())
+    assert report.ok, [(v.quantity, v.joint, v.segment, v.utilisation) for v in report.violations()[:5]]
+    assert traj.total_time <= plan(waypoints, limits, robot.joint_names).total_time
+
+
 def test_table6_through_is_at_least_ten_percent_faster_than_proposed(paper6, table6):
     proposed = plan_robot(paper6, table6, "proposed", "C")
     reference = plan_robot(paper6, table6, "reference", "C")
