@@ -73,32 +73,45 @@ class Motions:
         """Absolute end time of each segment's motion."""
         return self.start + self.duration
 
-    def at(self, k: np.ndarray, tau: np.ndarray, left: bool = False) -> tuple[np.ndarray, ...]:
-        """q, qd, qdd, qddd of motion k[n] at local time tau[n] (or tau[n, joint]), clamped to the motion.
+    @cached_property
+    def padded(self) -> tuple[np.ndarray, np.ndarray]:
+        """Phase durations and jerks with an 8th phase after the last: endless, at zero jerk."""
+        pad = self.t.shape[:-1] + (1,)
+        return np.concatenate([self.t, np.full(pad, np.inf)], axis=-1), np.concatenate([self.j, np.zeros(pad)], axis=-1)
 
-        At a phase boundary (within rounding, `SNAP`) the jerk is the one after it, or
-        with `left` the one before it, so that blended motions are summed on one side.
-        A joint whose phases end before the motion does holds its end state (jerk 0).
-        The time within the picked phase is clamped to it, so a limit held in one phase
-        is never exceeded by extrapolating a neighbouring phase across rounding.
+    def at(self, k: int | np.ndarray, tau: np.ndarray, left: bool = False) -> tuple[np.ndarray, ...]:
+        """q, qd, qdd, qddd of motion k (one, or one per time) at local times tau[n] (or tau[n, joint]).
+
+        Times are clamped to the motion. At a phase boundary (within rounding, `SNAP`) the
+        jerk is the one after it, or with `left` the one before it, so that blended motions
+        are summed on one side. A joint whose phases end before the motion does holds its
+        end state (jerk 0). The time within the picked phase is clamped to it, so a limit
+        held in one phase is never exceeded by extrapolating a neighbouring phase across rounding.
         """
-        k = np.asarray(k, int)
         tau = np.asarray(tau, float)
         tau = tau if tau.ndim == 2 else tau[:, None]
-        tau = np.clip(tau, 0.0, self.duration[k][:, None])
-        starts, p, v, a = (x[k] for x in self.phase_states)
-        snap = (SNAP * (1.0 + np.abs(self.end[k])))[:, None, None]
+        one = np.ndim(k) == 0
+        index = int(k) if one else np.asarray(k, int)
+
+        def rows(x: np.ndarray) -> np.ndarray:
+            """Motion k's values, (n or 1, n_joints, ...)."""
+            return x[index][None] if one else x[index]
+
+        tau = np.clip(tau, 0.0, rows(self.duration)[:, None])
+        starts = rows(self.phase_states[0])
+        snap = (SNAP * (1.0 + np.abs(rows(self.end))))[:, None, None]
         bounds = starts[..., 1:]
         after = tau[..., None] > bounds + snap if left else tau[..., None] >= bounds - snap
         pick = after.sum(axis=-1)[..., None]  # 0..6 inside a phase, 7 after the joint's last one
 
         def take(x: np.ndarray) -> np.ndarray:
-            return np.take_along_axis(x, pick, axis=-1)[..., 0]
+            values = rows(x)
+            return np.take_along_axis(np.broadcast_to(values, pick.shape[:-1] + values.shape[-1:]), pick, axis=-1)[..., 0]
 
-        pad = self.j[k].shape[:-1] + (1,)
-        dt = np.clip(tau - take(starts), 0.0, take(np.concatenate([self.t[k], np.full(pad, np.inf)], axis=-1)))
-        jerk, acc, vel = take(np.concatenate([self.j[k], np.zeros(pad)], axis=-1)), take(a), take(v)
-        q = take(p) + dt * (vel + dt * (acc / 2.0 + dt * jerk / 6.0))
+        t, j = self.padded
+        dt = np.clip(tau - take(self.phase_states[0]), 0.0, take(t))
+        jerk, acc, vel = take(j), take(self.phase_states[3]), take(self.phase_states[2])
+        q = take(self.phase_states[1]) + dt * (vel + dt * (acc / 2.0 + dt * jerk / 6.0))
         return q, vel + dt * (acc + dt * jerk / 2.0), acc + dt * jerk, jerk
 
     def take(self, index: np.ndarray) -> Motions:

@@ -146,9 +146,8 @@ def corner(
 
 def blend_state(rest: Motions, k: int, overlap: np.ndarray, tau: np.ndarray) -> State:
     """State of the blend of segments k-1 and k overlapping by `overlap`, at `tau` after segment k's start."""
-    n = tau.size
-    before = rest.at(np.full(n, k - 1), rest.duration[k - 1] - overlap + tau)
-    after = rest.at(np.full(n, k), tau)
+    before = rest.at(k - 1, rest.duration[k - 1] - overlap + tau)
+    after = rest.at(k, tau)
     return State(before[0] + after[0] - rest.p0[k], *(b + a for b, a in zip(before[1:], after[1:])))
 
 
@@ -190,8 +189,8 @@ def window_peaks(rest: Motions, k: int, overlaps: np.ndarray):
         """Sum of both motions at motion k-1 times tau (n_o, n_j, m), as arrays of that shape."""
         tau_t = tau.transpose(0, 2, 1).reshape(flat, n_j)
         shift_t = np.repeat(shift[:, 0, 0], tau.shape[-1])[:, None]
-        one = rest.at(np.full(flat, k - 1), tau_t)
-        two = rest.at(np.full(flat, k), tau_t - shift_t)
+        one = rest.at(k - 1, tau_t)
+        two = rest.at(k, tau_t - shift_t)
         out = [one[0] + two[0] - rest.p0[k], *(a + b for a, b in zip(one[1:], two[1:]))]
         return tuple(x.reshape(n_o, tau.shape[-1], n_j).transpose(0, 2, 1) for x in out)
 
