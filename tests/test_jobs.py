@@ -53,7 +53,9 @@ def run(job, **options):
 
 def test_bundled_jobs_read(tmp_path):
     table6 = read_job(JOBS / "paper6_table6.toml")
-    assert (table6.robot, table6.config, table6.methods, table6.rate) == ("paper6", "C", ("proposed", "reference"), 1000.0)
+    assert (table6.robot, table6.config, table6.methods, table6.rate) == (
+        "paper6", "C", ("proposed", "reference", "continuous"), 1000.0
+    )
     assert table6.output == (ROOT / "out" / "paper6_table6")
     assert [i.source for i in expand_inputs(table6)] == ["table6.csv"]
     generated = read_job(JOBS / "ur5e_generated.toml")
