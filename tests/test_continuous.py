@@ -300,3 +300,16 @@ def test_cli_as_a_subprocess_on_a_dynamic_robot(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr + proc.stdout
     assert "verification passed: continuous" in proc.stdout and "continuous/proposed" in proc.stdout
+
+
+def test_readme_continuous_example_runs(tmp_path, monkeypatch, capsys):
+    """The Python example of the README's continuous motion section runs and prints what it says."""
+    import re
+
+    from conftest import ROOT
+
+    section = (ROOT / "README.md").read_text().split("## Continuous motion", 1)[1].split("\n## ", 1)[0]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    monkeypatch.chdir(ROOT)
+    exec(compile(code, "README.md", "exec"), {})
+    assert capsys.readouterr().out.startswith("3.7197 s, 3.6377 s")
