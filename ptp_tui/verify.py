@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
@@ -30,6 +31,7 @@ CONTINUITY_TOLERANCE = 1e-9  # largest jump of q, qd or qdd at a boundary, relat
 PER_PHASE = 32  # samples inside every phase, however short
 EDGE = 1e-9  # s: distance of the samples taken on both sides of a phase boundary
 RATE = 1000.0  # Hz: global sample grid, on top of the per-phase samples
+MAX_CHECK_ROWS = 30_000_000  # sample times x joints one check may hold (about 3.5 GB): more is refused, not a crash
 
 LIMITS = ("position", "velocity", "acceleration", "jerk")
 CONTINUITY = ("continuity_position", "continuity_velocity", "continuity_acceleration")
@@ -191,6 +193,12 @@ def check_times(
     """Sample times: the grid of each positive rate in `rates` (Hz), `per_phase` points inside every phase,
     both sides of every phase boundary, and any given `times` within the motion."""
     bounds = traj.phase_times()
+    rows = (len(bounds) * per_phase + sum(traj.total_time * r for r in set(rates) if r > 0)) * len(traj.joint_names)
+    if rows > MAX_CHECK_ROWS:
+        raise PtpError(
+            f"{traj.method}: checking {traj.total_time:.6g} s of motion takes {rows:.3g} sample rows, more than "
+            f"{MAX_CHECK_ROWS:.0e}; plan it in shorter waypoint files, or skip verification (--no-verify)"
+        )
     fractions = np.arange(1, per_phase) / per_phase
     inside = (bounds[:-1, None] + np.diff(bounds)[:, None] * fractions).ravel()
     edges = np.concatenate([bounds - EDGE, bounds + EDGE])

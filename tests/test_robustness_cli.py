@@ -277,6 +277,17 @@ def test_bad_flag(tmp_path, case):
     refused(ptp("plan", waypoints, *args, "-o", out), 2, message, out)
 
 
+def test_a_motion_too_long_to_verify(tmp_path):
+    """A step of 1e9 rad is inside the planner's range, but checking 3e8 s of motion would need terabytes."""
+    out = tmp_path / "out"
+    proc = ptp("plan", BAD / "very_long_motion.csv", "-r", "paper6", "--rate", "0", "-o", out)
+    refused(proc, 2, VERY_LONG_MOTION, out)
+    assert ptp("plan", BAD / "very_long_motion.csv", "-r", "paper6", "--rate", "0", "--no-verify").returncode == 0
+
+
+VERY_LONG_MOTION = "more than 3e+07; plan it in shorter waypoint files, or skip verification (--no-verify)"
+
+
 @pytest.mark.parametrize(
     "args,message",
     [
@@ -497,7 +508,7 @@ def test_every_message_tested_here_is_in_the_readme_catalogue():
     messages = [m for _, _, m in WAYPOINT_FILES]
     messages += [m for _, m in PARQUET_FILES.values()] + [m for _, m in UR5E_SHEETS.values()]
     messages += [m for _, m in PAPER6_SHEETS.values()] + [m for _, m in FLAGS.values()]
-    messages += [m for _, m in JOB_FILES.values()] + [m for _, m in RESULTS.values()]
+    messages += [m for _, m in JOB_FILES.values()] + [m for _, m in RESULTS.values()] + [VERY_LONG_MOTION]
     section = catalogue()
     missing = [m for m in messages if m not in section]
     assert not missing, missing
