@@ -134,6 +134,21 @@ def test_degrees_on_a_robot_without_position_limits_go_unnoticed(tmp_path):
     assert proc.returncode == 0, proc.stderr
 
 
+def test_debug_shows_the_traceback():
+    proc = ptp("--debug", "plan", BAD / "text_cell.csv", "-r", "paper6")
+    assert proc.returncode != 0 and "Traceback" in proc.stderr and "'abc' is not a number" in proc.stderr
+
+
+BUG = "import ptp_tui.waypoints\nptp_tui.waypoints.read_waypoints = lambda *args: 1 / 0  # a bug, not a user error"
+
+
+def test_a_bug_is_one_internal_error_line_and_a_traceback_with_debug():
+    refused(ptp("plan", BAD / "good_paper6.csv", "-r", "paper6", prefix=BUG), 1,
+            "internal error (ZeroDivisionError: division by zero); rerun with --debug and report it")
+    proc = ptp("--debug", "plan", BAD / "good_paper6.csv", "-r", "paper6", prefix=BUG)
+    assert proc.returncode == 1 and "Traceback" in proc.stderr and "ZeroDivisionError" in proc.stderr
+
+
 # ---- robot folders: exit 2 -------------------------------------------------------------------
 
 def set_joint_key(text: str, joint: str, key: str, value: str | None) -> str:
