@@ -4,12 +4,13 @@ Every segment is a motion of 7 constant-jerk phases per joint from a start state
 (position, velocity, acceleration), which is exact plain data like a profile. Two blends:
 
 - ``through``: the motion passes exactly through every waypoint with a chosen velocity
-  and acceleration per joint (zero velocity where a joint reverses or rests, optimised
-  where it carries on). Each segment between two passing states is the time-optimal,
-  time-synchronised jerk-limited motion that ruckig computes; the passing states are
-  chosen by a deterministic local search that starts from the paper's point-to-point
-  trajectory and accepts only changes that shorten the total time, so it is never
-  slower than point-to-point.
+  and acceleration per joint (at rest where a joint stands still on either side; at
+  zero velocity but a free turnaround acceleration where it reverses; both free where it
+  carries on). A segment between two passing states is the time-optimal,
+  time-synchronised jerk-limited motion that ruckig computes; one at rest at both ends
+  is `rest_motions`. The passing states are chosen by a deterministic local search that
+  starts from the paper's point-to-point trajectory and accepts only changes that
+  shorten the total time, so it is never slower than point-to-point.
 - ``zone``: corner rounding within a tolerance, see `ptp_tui.zone`.
 
 ruckig plans against limits shrunk by `MARGIN`; its result is then corrected (the jerks
@@ -113,10 +114,6 @@ class Motions:
         jerk, acc, vel = take(j), take(self.phase_states[3]), take(self.phase_states[2])
         q = take(self.phase_states[1]) + dt * (vel + dt * (acc / 2.0 + dt * jerk / 6.0))
         return q, vel + dt * (acc + dt * jerk / 2.0), acc + dt * jerk, jerk
-
-    def take(self, index: np.ndarray) -> Motions:
-        """The motions of the given segments (start times kept)."""
-        return Motions(*(getattr(self, f)[index] for f in ("start", "duration", "p0", "v0", "a0", "t", "j")))
 
 
 def integrate(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, t: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -327,7 +324,7 @@ class Piece:
         """The motion from (p0, v0, a0) at every phase boundary of every joint and `SAMPLES` instants between."""
         motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
         tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, SAMPLES), motion.phase_states[0].ravel()]))
-        return State(*motion.at(np.zeros(tau.size, int), tau))
+        return State(*motion.at(0, tau))
 
 
 class SegmentSolver:
@@ -417,11 +414,12 @@ def without_slivers(t: np.ndarray) -> np.ndarray:
 
 
 def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
-    """Jerks changed as little as possible (relative to their size) so the phases end exactly on `target`.
+    """Jerks changed as little as possible (least squares) so the phases end exactly on `target`.
 
     With the phase durations fixed, the end position, velocity and acceleration are
     linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
-    about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target.
+    about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
+    within 1e-12 of (1 + its size).
     """
     _, p, v, a = integrate(p0, v0, a0, t, j)
     residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
