@@ -140,7 +140,11 @@ def plan(
     bot = guarded(2, lambda: load_robot(robot))
     points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees))
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
-    safe = guarded(2, lambda: make_torque_safe(bot, trajs, config, accel, rate)) if torque_safe else []
+    safe = []
+    if torque_safe:
+        from ptp_tui.torque_safe import torque_safe_plans
+
+        safe = guarded(2, lambda: torque_safe_plans(bot, trajs, config, accel, rate))
     trajs = [s.trajectory for s in safe] or trajs
     if out is not None and rate > 0:  # a rate too high for the motion fails now, not after verification
         from ptp_tui.results import check_sample_rows
@@ -148,7 +152,7 @@ def plan(
         guarded(2, lambda: [check_sample_rows(t, rate, str(waypoints)) for t in trajs])
     reports = guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate)) if verify else []
     if out is not None:
-        from ptp_tui.results import run_parameters  # polars loads only when writing
+        from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
         guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
     summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
@@ -170,45 +174,6 @@ def plan(
         if reports:
             typer.echo(f"wrote {out / 'verify.parquet'}" + ("" if all(r.ok for r in reports) else " (verification FAILED)"))
     exit_if_failed(reports, str(waypoints))
-
-
-def write_plan(
-    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None
-) -> None:
-    """Write the segments (with the `run` parameters), at a positive rate the samples, and the verification
-    `reports` of every trajectory (a samples or verify.parquet of an earlier run that this one lacks is removed)."""
-    import polars as pl
-
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
-
-    if out.exists() and not out.is_dir():
-        raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
-    frames = {  # all built before any is written, so an error here writes nothing
-        "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
-        "samples.parquet": pl.concat([samples_frame(t, rate, source) for t in trajs]) if rate > 0 else None,
-        "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
-    }
-    try:
-        write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
-        for name, frame in frames.items():
-            if frame is None:
-                (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
-    except OSError as exc:
-        raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
-
-
-def make_torque_safe(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
-    """--torque-safe: every trajectory re-planned within rated torque (torque_safe.py)."""
-    import numpy as np
-
-    from ptp_tui.torque_safe import TorqueSafePlan, torque_safe_plan
-
-    def safe(t: Any) -> Any:
-        if t.method == "continuous":  # planned within rated torque already (continuous.plan_on_robot)
-            return TorqueSafePlan(t, np.ones((t.n_segments, 3)), t.total_time)
-        return torque_safe_plan(bot, t, config, accel, rate)
-
-    return [safe(t) for t in trajs]
 
 
 def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
@@ -281,6 +246,8 @@ def verify_command(
         fail(f"{out_dir}: no such folder", 2)
     results = guarded(2, lambda: recheck(out_dir, robot))
     if write:
+        from ptp_tui.results import write_rechecks
+
         guarded(1, lambda: write_rechecks(results, out_dir))
     if as_json:
         from ptp_tui.verify import report_summary
@@ -309,22 +276,6 @@ def verify_command(
     for r in results:
         if not r.samples_ok:
             fail(f"{out_dir / f'samples{r.part}.parquet'}: {r.source} ({r.method}) is not the trajectory of its segments", 1)
-
-
-def write_rechecks(results: list, out_dir: Path) -> None:
-    """Write the reports of `ptp verify` as OUT_DIR/verify<part>.parquet, beside each segments<part>.parquet."""
-    import polars as pl
-
-    from ptp_tui.results import run_parameters, verify_frame, write_atomic
-
-    parts: dict[str, list] = {}
-    for r in results:
-        parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
-    try:
-        for part, frames in parts.items():
-            write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
-    except OSError as exc:
-        raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
 
 
 @app.command()

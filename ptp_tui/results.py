@@ -283,6 +283,39 @@ def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] 
             tmp.unlink(missing_ok=True)
 
 
+def write_plan(
+    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None
+) -> None:
+    """Write the segments (with the `run` parameters), at a positive rate the samples, and the verification
+    `reports` of every trajectory (a samples or verify.parquet of an earlier run that this one lacks is removed)."""
+    if out.exists() and not out.is_dir():
+        raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
+    frames = {  # all built before any is written, so an error here writes nothing
+        "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
+        "samples.parquet": pl.concat([samples_frame(t, rate, source) for t in trajs]) if rate > 0 else None,
+        "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
+    }
+    try:
+        write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
+        for name, frame in frames.items():
+            if frame is None:
+                (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+    except OSError as exc:
+        raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
+
+
+def write_rechecks(results: list, out_dir: Path) -> None:
+    """Write the reports of `ptp verify` as OUT_DIR/verify<part>.parquet, beside each segments<part>.parquet."""
+    parts: dict[str, list] = {}
+    for r in results:
+        parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
+    try:
+        for part, frames in parts.items():
+            write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
+    except OSError as exc:
+        raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
+
+
 # Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
 RUNS_SCHEMA = {
     "source": pl.String, "method": pl.String, "status": pl.String, "error": pl.String, "verified": pl.Boolean,

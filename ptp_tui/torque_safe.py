@@ -88,6 +88,17 @@ def torque_safe_plan(
     return torque_safe(robot, traj, segment_limits(robot, traj.waypoints, config, accel), rate)
 
 
+def torque_safe_plans(robot: Robot, trajs: list[Any], config: str | None, accel: str, rate: float = RATE) -> list[TorqueSafePlan]:
+    """Every trajectory within rated torque; continuous ones are planned within it already (continuous.plan_on_robot)."""
+
+    def safe(t: Any) -> TorqueSafePlan:
+        if t.method not in METHODS:
+            return TorqueSafePlan(t, np.ones((t.n_segments, 3)), t.total_time)
+        return torque_safe_plan(robot, t, config, accel, rate)
+
+    return [safe(t) for t in trajs]
+
+
 def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
     """Plain data for --json: the time before and after, and the factors of every slowed segment."""
     return {

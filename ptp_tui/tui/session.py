@@ -185,7 +185,7 @@ class Session:
     def save(self, index: int, folder: str | Path, rate: float = 1000.0) -> Path:
         """Write run `index` as segments.parquet, samples.parquet at `rate` Hz and, with its robot known,
         verify.parquet into `folder`."""
-        from ptp_tui.cli import write_plan
+        from ptp_tui.results import write_plan
 
         run = self.runs[index]
         folder = Path(folder).expanduser()
