@@ -45,6 +45,7 @@ TABLES = ("samples", "verify", "segments")
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
 RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: its runs rows, as JSON
 LOCK = ".lock"
+CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified and written one by one
 
 
 def available_methods() -> tuple[str, ...]:
@@ -294,16 +295,73 @@ def skipped(batch: Batch, item: Input) -> Outcome | None:
     return None if done is None else Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
 
 
-def run_input(batch: Batch, item: Input, force: bool) -> Outcome:
-    """Plan one input with every method and write its parts, or skip it if its parts are current."""
+@dataclass(frozen=True)
+class Prepared:
+    """An input read and planned together with others (`plan_together`): its waypoints, its point-to-point
+    trajectories by method, and each one's share of the planning time (s)."""
+
+    points: Any  # waypoints.Waypoints
+    trajectories: dict[str, Any]
+    seconds: dict[str, float]
+
+
+def plan_together(batch: Batch, items: list[Input]) -> dict[str, Prepared]:
+    """Read the inputs, compute each one's limits once, and plan every point-to-point method of all of them
+    in one planner.plan_many call. An input that fails here is left out: run_input plans it alone and
+    records its error (and if the batch call fails, every input is planned alone)."""
+    from ptp_tui.limits import segment_limits
+    from ptp_tui.planner import METHODS, plan_many
+    from ptp_tui.waypoints import read_waypoints
+
+    job = batch.job
+    robot = worker_robot(batch.robot_folder)
+    read, limits = {}, {}
+    for item in items:
+        try:
+            read[item.source] = read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+            limits[item.source] = segment_limits(robot, read[item.source].positions, job.config, job.accel)
+        except Exception:  # any failure: run_input meets it again on its own and records it
+            read.pop(item.source, None)
+    ready = {source: Prepared(points, {}, {}) for source, points in read.items()}
+    sizes = {source: max(len(points.positions) - 1, 0) for source, points in read.items()}
+    for method in (m for m in job.methods if m in METHODS):
+        start = time.perf_counter()
+        try:
+            trajs = plan_many([p.positions for p in read.values()], list(limits.values()), robot.joint_names, method)
+        except PtpError:
+            return {}
+        share = (time.perf_counter() - start) / max(sum(sizes.values()), 1)
+        for source, traj in zip(read, trajs):
+            ready[source].trajectories[method] = traj
+            ready[source].seconds[method] = share * sizes[source]
+    return ready
+
+
+def run_chunk(batch: Batch, items: list[Input], force: bool) -> list[Outcome]:
+    """Run a few inputs: the unchanged ones are skipped, the others planned together and each verified and
+    written on its own."""
+    outcomes = {}
+    for item in items:
+        if not force and (outcome := skipped(batch, item)) is not None:
+            outcomes[item.source] = outcome
+    todo = [item for item in items if item.source not in outcomes]
+    ready = plan_together(batch, todo)
+    for item in todo:
+        outcomes[item.source] = run_input(batch, item, True, ready.get(item.source))
+    return [outcomes[item.source] for item in items]
+
+
+def run_input(batch: Batch, item: Input, force: bool, ready: Prepared | None = None) -> Outcome:
+    """Plan one input with every method (or take its `ready` plans) and write its parts, or skip it if its
+    parts are current."""
     if not force and (outcome := skipped(batch, item)) is not None:
         return outcome
-    start = time.perf_counter()
+    start = time.perf_counter() - (sum(ready.seconds.values()) if ready else 0.0)
     paths = table_paths(batch.job.output, item.part)
     key = None
     try:
         key = content_key(batch.fingerprint, item.path.read_bytes())
-        rows = plan_and_write(batch, item, key, paths)
+        rows = plan_and_write(batch, item, key, paths, ready)
     except Exception as exc:  # one bad input must not stop the batch: record it and go on
         message = error_message(exc, item.path)
         for table in reversed(TABLES):
@@ -345,7 +403,9 @@ def finished_rows(paths: dict[str, Path], key: str, wanted: set[str]) -> list[di
     return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
 
 
-def plan_and_write(batch: Batch, item: Input, key: str, paths: dict[str, Path]) -> tuple[dict[str, Any], ...]:
+def plan_and_write(
+    batch: Batch, item: Input, key: str, paths: dict[str, Path], ready: Prepared | None = None
+) -> tuple[dict[str, Any], ...]:
     """Plan (and verify) every method on one input, write its parts together (segments renamed last),
     and return its runs rows.
 
@@ -359,16 +419,20 @@ def plan_and_write(batch: Batch, item: Input, key: str, paths: dict[str, Path]) 
 
     job = batch.job
     robot = worker_robot(batch.robot_folder)
-    points = read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+    points = ready.points if ready else read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
     zone = job_zone(item.source, job)
     trajs, rows = [], []
     for method in job.methods:
         start = time.perf_counter()
-        traj = plan_robot(robot, points.positions, method, job.config, job.accel, job.blend, zone)
+        if ready and method in ready.trajectories:
+            traj, seconds = ready.trajectories[method], ready.seconds[method]
+        else:
+            traj = plan_robot(robot, points.positions, method, job.config, job.accel, job.blend, zone)
+            seconds = time.perf_counter() - start
         rows.append({
             **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
             "n_segments": traj.n_segments, "total_time": traj.total_time,
-            "plan_seconds": time.perf_counter() - start, "planned_at": datetime.now(timezone.utc),
+            "plan_seconds": seconds, "planned_at": datetime.now(timezone.utc),
         })
         trajs.append(traj)
     frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs])} if job.rate > 0 else {}
@@ -474,45 +538,56 @@ def run_batch(
     return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned)
 
 
+def chunks(items: tuple[Input, ...] | list[Input], fail_fast: bool) -> Iterator[list[Input]]:
+    """The inputs CHUNK at a time (one at a time with --fail-fast, which stops at the first failure)."""
+    size = 1 if fail_fast else CHUNK
+    for start in range(0, len(items), size):
+        yield list(items[start : start + size])
+
+
 def run_serial(batch: Batch, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
-    """Every input in this process, in order."""
+    """Every input in this process, in order, a chunk at a time."""
     outcomes = []
-    for item in batch.inputs:
-        outcome = run_input(batch, item, force)
-        outcomes.append(outcome)
-        report(outcome)
-        if fail_fast and outcome.status == "error":
-            return outcomes, len(outcomes) == len(batch.inputs)
+    for items in chunks(batch.inputs, fail_fast):
+        for outcome in run_chunk(batch, items, force):
+            outcomes.append(outcome)
+            report(outcome)
+            if fail_fast and outcome.status == "error":
+                return outcomes, len(outcomes) == len(batch.inputs)
     return outcomes, True
 
 
 def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
-    """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks); unchanged
-    inputs are skipped here, without a round trip to a worker."""
+    """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks), a chunk per
+    task; unchanged inputs are skipped here, without a round trip to a worker."""
     outcomes: list[Outcome] = []
     task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
         pending: set[Future] = set()
         try:
+            todo = []
             for item in batch.inputs:
                 outcome = None if force else skipped(batch, item)
                 if outcome is None:
-                    pending.add(pool.submit(run_input, task, item, True))  # checked just now: plan it
+                    todo.append(item)
                 else:
                     outcomes.append(outcome)
                     report(outcome)
+            pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}  # checked just now
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
-                    outcomes.append(future.result())
-                    report(outcomes[-1])
+                    for outcome in future.result():
+                        outcomes.append(outcome)
+                        report(outcome)
                 if fail_fast and any(o.status == "error" for o in outcomes):
                     for future in pending:
                         future.cancel()
                     finished = [f for f in pending if not f.cancelled()]
                     for future in finished:
-                        outcomes.append(future.result())
-                        report(outcomes[-1])
+                        for outcome in future.result():
+                            outcomes.append(outcome)
+                            report(outcome)
                     return outcomes, len(outcomes) == len(batch.inputs)
         except KeyboardInterrupt:  # Ctrl-C: drop the queued inputs (waiting only for those being planned)
             pool.shutdown(cancel_futures=True)  # here, not on leaving `with`, which would plan every queued one
