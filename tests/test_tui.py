@@ -181,6 +181,16 @@ def test_no_results_under_a_folder_is_an_error(tmp_path):
         read_results(tmp_path)
 
 
+def test_a_run_too_long_to_verify_says_so_instead_of_failing(paper6):
+    from ptp_tui.tui.tables import verdict
+
+    session = Session()
+    (run,) = session.add_waypoints(ROOT / "tests" / "data" / "bad" / "very_long_motion.csv", paper6, methods=("proposed",))
+    assert run.verification is None
+    assert "--no-verify" in run.verification_error
+    assert verdict(run)[0][0].startswith("not verified: ")
+
+
 def test_plot_curves_and_limit_lines(puma):
     session = on_puma(puma)
     run = session.runs[0]

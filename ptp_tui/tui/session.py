@@ -54,16 +54,29 @@ class Run:
         """Joint torques can be computed: the robot is known and has a dynamic model."""
         return self.robot is not None and self.robot.has_dynamics
 
-    @cached_property
+    @property
     def verification(self) -> VerifyReport | None:
-        """Every limit (and, with a dynamic model, the joint torques) checked along the motion; None without the robot."""
+        """Every limit (and, with a dynamic model, the joint torques) checked along the motion; None without the
+        robot, or where the check could not run (`verification_error` says why)."""
+        return self.checked[0]
+
+    @property
+    def verification_error(self) -> str:
+        return self.checked[1]
+
+    @cached_property
+    def checked(self) -> tuple[VerifyReport | None, str]:
+        """The verification report, or None and why it could not run (a motion too long to sample, say)."""
         if self.robot is None:
-            return None
+            return None, ""
         from ptp_tui.limits import segment_limits
         from ptp_tui.verify import verify
 
-        own = segment_limits(self.robot, self.trajectory.waypoints, self.config, self.accel)
-        return verify(self.trajectory, self.robot, own)
+        try:
+            own = segment_limits(self.robot, self.trajectory.waypoints, self.config, self.accel)
+            return verify(self.trajectory, self.robot, own), ""
+        except PtpError as exc:
+            return None, str(exc)
 
     def settings(self) -> dict[str, Any]:
         """What a what-if change can change, as `Session.change` keywords."""

@@ -55,7 +55,7 @@ def verdict(run: Run) -> tuple[tuple[str, str] | str, ...]:
     """The verification of `run` in a few words: every limit holds, or the worst failure (nothing without a robot)."""
     report = run.verification
     if report is None:
-        return ()
+        return ((f"not verified: {run.verification_error}", "bold red"), " · ") if run.verification_error else ()
     if report.ok:
         return (("verified", "green"), " · ")
     worst = report.violations()[0]
