@@ -253,9 +253,7 @@ class ContinuousTrajectory:
         """Exact joint state at the given absolute times."""
         t = np.atleast_1d(np.asarray(t, float))
         if self.n_segments == 0:
-            q = np.broadcast_to(self.waypoints[0], (t.size, self.waypoints.shape[1])).copy()
-            zero = np.zeros_like(q)
-            return State(q, zero, zero.copy(), zero.copy())
+            return State.rest(self.waypoints[0], t.size)
         m = self.motions
         if self.blend != "zone":  # the segment owning t: at a waypoint, the one it ends
             k = self.segment_at(t)

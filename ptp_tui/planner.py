@@ -52,6 +52,12 @@ class State:
     qdd: np.ndarray
     qddd: np.ndarray
 
+    @classmethod
+    def rest(cls, q: np.ndarray, n_times: int) -> State:
+        """Standing still at `q` (n_joints,) at each of `n_times` times."""
+        q = np.broadcast_to(q, (n_times, len(q))).copy()
+        return cls(q, np.zeros_like(q), np.zeros_like(q), np.zeros_like(q))
+
 
 @dataclass(frozen=True)
 class Trajectory:
@@ -122,9 +128,7 @@ class Trajectory:
         """Exact joint state at the given absolute times."""
         t = np.atleast_1d(np.asarray(t, float))
         if self.n_segments == 0:
-            q = np.broadcast_to(self.waypoints[0], (t.size, self.waypoints.shape[1])).copy()
-            zero = np.zeros_like(q)
-            return State(q, zero, zero.copy(), zero.copy())
+            return State.rest(self.waypoints[0], t.size)
         k = self.segment_at(t)
         ends = self.waypoint_times[1:][k]
         local = np.where(t >= ends, self.durations[k], t - self.start_times[k])  # exact rest at waypoints

@@ -25,3 +25,11 @@ def paper6():
     from ptp_tui.robot import load_robot
 
     return load_robot("paper6")
+
+
+@pytest.fixture(scope="session")
+def table6(paper6):
+    """The paper's Table 6 waypoints, radians, (9, 6)."""
+    from ptp_tui.waypoints import read_waypoints
+
+    return read_waypoints(TABLE6, paper6.joint_names, paper6.position_limits).positions

@@ -13,47 +13,45 @@ from conftest import TABLE6
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app
 from ptp_tui.results import trajectory_from_segments
-from ptp_tui.waypoints import read_waypoints
 
 runner = CliRunner()
 
 
 @pytest.fixture(scope="module")
-def table6(paper6):
-    wp = read_waypoints(TABLE6, paper6.joint_names, paper6.position_limits)
-    return {m: plan_robot(paper6, wp.positions, m, "C") for m in ("proposed", "reference")}
+def table6_plans(paper6, table6):
+    return {m: plan_robot(paper6, table6, m, "C") for m in ("proposed", "reference")}
 
 
-def test_plan_prints_both_methods_and_the_ratio(table6):
+def test_plan_prints_both_methods_and_the_ratio(table6_plans):
     result = runner.invoke(app, ["plan", str(TABLE6), "--robot", "paper6", "-c", "C", "-m", "proposed", "-m", "reference"])
     assert result.exit_code == 0, result.output
-    ratio = table6["reference"].total_time / table6["proposed"].total_time
-    assert f"total {table6['proposed'].total_time:.4f} s over 8 segments" in result.output
+    ratio = table6_plans["reference"].total_time / table6_plans["proposed"].total_time
+    assert f"total {table6_plans['proposed'].total_time:.4f} s over 8 segments" in result.output
     assert f"{ratio:.3f}" in result.output.strip().splitlines()[-1]
 
 
-def test_plan_json_matches_the_library(table6):
+def test_plan_json_matches_the_library(table6_plans):
     result = runner.invoke(app, ["plan", str(TABLE6), "--robot", "paper6", "-m", "proposed", "-m", "reference", "--json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
     assert data["config"] == "C"
     proposed, reference = data["trajectories"]
-    np.testing.assert_array_equal([s["duration"] for s in proposed["segments"]], table6["proposed"].durations)
-    assert reference["total_time"] == table6["reference"].total_time
+    np.testing.assert_array_equal([s["duration"] for s in proposed["segments"]], table6_plans["proposed"].durations)
+    assert reference["total_time"] == table6_plans["reference"].total_time
     assert data["comparison"]["total_ratio"]["reference"] == pytest.approx(
-        table6["reference"].total_time / table6["proposed"].total_time, rel=1e-15
+        table6_plans["reference"].total_time / table6_plans["proposed"].total_time, rel=1e-15
     )
     assert proposed["segments"][0]["limited_by"] == {"v": "J5", "a": "J2", "j": "J2"}
 
 
-def test_plan_writes_parquet_that_reads_back_exactly(tmp_path, table6):
+def test_plan_writes_parquet_that_reads_back_exactly(tmp_path, table6_plans):
     out = tmp_path / "out"
     result = runner.invoke(app, ["plan", str(TABLE6), "-r", "paper6", "-m", "proposed", "-m", "reference", "-o", str(out)])
     assert result.exit_code == 0, result.output
     segments = pl.read_parquet(out / "segments.parquet")
     samples = pl.read_parquet(out / "samples.parquet")
     assert segments.height == 2 * 8 * 6
-    for method, traj in table6.items():
+    for method, traj in table6_plans.items():
         back = trajectory_from_segments(segments.filter(pl.col("method") == method))
         t = np.linspace(0, traj.total_time, 777)
         np.testing.assert_array_equal(back.evaluate(t).q, traj.evaluate(t).q)
@@ -62,7 +60,7 @@ def test_plan_writes_parquet_that_reads_back_exactly(tmp_path, table6):
         np.testing.assert_array_equal(rows["q"].to_numpy(), state.q[:, 1])
         np.testing.assert_array_equal(rows["qd"].to_numpy(), state.qd[:, 1])
         assert set(traj.phase_times()) <= set(rows["t"].to_list())
-    assert samples["t"].max() == table6["reference"].total_time
+    assert samples["t"].max() == table6_plans["reference"].total_time
     assert not list(out.glob(".*tmp"))
 
 
@@ -111,14 +109,14 @@ def test_robots_lists_the_bundled_robots():
     assert "paper6" in result.output and "tabulated (A, B, C)" in result.output
 
 
-def test_plan_as_a_real_subprocess(tmp_path, table6):
+def test_plan_as_a_real_subprocess(tmp_path, table6_plans):
     out = tmp_path / "out"
     proc = subprocess.run(
         [sys.executable, "-m", "ptp_tui", "plan", str(TABLE6), "--robot", "paper6", "--json", "--out", str(out)],
         capture_output=True, text=True, timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
-    assert json.loads(proc.stdout)["trajectories"][0]["total_time"] == table6["proposed"].total_time
+    assert json.loads(proc.stdout)["trajectories"][0]["total_time"] == table6_plans["proposed"].total_time
     assert (out / "segments.parquet").is_file()
 
 

@@ -26,7 +26,6 @@ from ptp_tui.results import segments_frame, trajectory_from_segments
 from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import torque_safe
 from ptp_tui.verify import verify
-from ptp_tui.waypoints import read_waypoints
 from ptp_tui.zone import Zone, parse_zone
 
 ROBOTS = ("paper6", "puma560", "ur5e")
@@ -37,11 +36,6 @@ runner = CliRunner()
 @pytest.fixture(scope="module")
 def robots():
     return {name: load_robot(name) for name in ROBOTS}
-
-
-@pytest.fixture(scope="module")
-def table6(paper6):
-    return read_waypoints(TABLE6, paper6.joint_names, paper6.position_limits).positions
 
 
 def config_of(robot) -> str | None:

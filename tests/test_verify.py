@@ -25,7 +25,6 @@ from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
 from ptp_tui.results import VERIFY_SCHEMA, samples_frame, verify_frame
 from ptp_tui.robot import load_robot
 from ptp_tui.verify import QUANTITIES, check_times, joint_torques, verify, verify_plan
-from ptp_tui.waypoints import read_waypoints
 
 runner = CliRunner()
 ROBOTS = ("puma560", "ur5e")
@@ -34,11 +33,6 @@ ROBOTS = ("puma560", "ur5e")
 @pytest.fixture(scope="module")
 def robots():
     return {name: load_robot(name) for name in ROBOTS}
-
-
-@pytest.fixture(scope="module")
-def table6(paper6):
-    return read_waypoints(TABLE6, paper6.joint_names, paper6.position_limits).positions
 
 
 def strong(robot):
