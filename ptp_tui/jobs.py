@@ -573,7 +573,8 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
                 else:
                     outcomes.append(outcome)
                     report(outcome)
-            pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}  # checked just now
+            # checked just now: plan them
+            pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:

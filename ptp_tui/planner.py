@@ -255,10 +255,11 @@ def plan_many(
         raise ValueError("every path needs at least one waypoint")
     with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
         delta = np.delete(np.diff(np.concatenate(points), axis=0), np.cumsum(sizes)[:-1] - 1, axis=0)
-    planning = SegmentLimits(*(np.concatenate(x) for x in zip(*(lim.quantities() for lim in limits))))
+    quantities = ("velocity", "acceleration", "jerk")
+    planning = SegmentLimits(*(np.concatenate([getattr(lim, q) for lim in limits]) for q in quantities))
     planning = planning.smallest() if method == "reference" else planning
     ends = np.cumsum(sizes - 1)
-    rows = tuple(slice(int(end) - int(n) + 1, int(end)) for n, end in zip(sizes, ends))
+    rows = tuple(slice(end - n + 1, end) for n, end in zip(sizes.tolist(), ends.tolist()))
     try:
         check_domain(delta, planning, names)
     except PtpError:
@@ -285,15 +286,16 @@ def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> dict[str, Any]:
     size = np.abs(delta)
     moving = row_reduce(np.maximum, size) > 0.0
     max_joint = np.where(moving, size.argmax(axis=1) if size.size else 0, -1)
-    rows = np.arange(delta.shape[0])
-    d_max = delta[rows, np.maximum(max_joint, 0)] if delta.size else np.zeros(0)
+    rows, index = np.arange(delta.shape[0]), np.maximum(max_joint, 0)
+    d_max = delta[rows, index] if delta.size else np.zeros(0)
     dsf = np.where(moving[:, None], delta / np.where(moving, d_max, 1.0)[:, None], 0.0)
 
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
-    used = [lim[rows, np.maximum(max_joint, 0)] * row_reduce(np.minimum, f) for lim, f in zip(planning.quantities(), factors)]
+    used = [lim[rows, index] * row_reduce(np.minimum, f) for lim, f in zip(planning.quantities(), factors)]
     return {
         "limits": planning, "max_joint": max_joint, "dsf": dsf, "vsf": factors[0], "asf": factors[1],
-        "jsf": factors[2], "planned": SegmentLimits(*(u[:, None] for u in used)), "profiles": plan_profiles(d_max, *used),
+        "jsf": factors[2], "planned": SegmentLimits(*(u[:, None] for u in used)),
+        "profiles": plan_profiles(d_max, *used),
     }
 
 
