@@ -91,7 +91,8 @@ def main() -> None:
     extra = {"seed": SEED, "target": "proposed / straight-line optimum = 1.000",
              "proposed_vs_straight_line_largest_relative_difference": float(np.abs(exact).max()),
              "met": bool(np.abs(exact).max() < 5e-4)}
-    report("motion_time", "Motion time ratios (ptp_tui / peer; < 1 is faster than the peer)", rows, columns, extra, args.json)
+    title = "Motion time ratios (ptp_tui / peer; < 1 is faster than the peer)"
+    report("motion_time", title, rows, columns, extra, args.json)
 
 
 if __name__ == "__main__":

@@ -27,18 +27,16 @@ SEED = 7
 MIN_SECONDS = 0.2  # each timed run repeats a call until it has done about this much work
 
 
-def ptp_rate(waypoints: np.ndarray, limits, n: int, per_call: float | None) -> float:
+def first(limits: SegmentLimits, n: int) -> SegmentLimits:
+    """The limits of the first n segments."""
+    return SegmentLimits(*(x[:n] for x in limits.quantities()))
+
+
+def plan_rate(waypoints: np.ndarray, limits: SegmentLimits, n: int) -> float:
     """Segments per second of planner.plan on the first n segments, calls repeated to fill MIN_SECONDS."""
-    rows = slice(0, n)
-    part = type(limits)(*(x[rows] for x in limits.quantities()))
-    points = waypoints[: n + 1]
-    calls = max(1, int(MIN_SECONDS / per_call)) if per_call else 1
-
-    def run() -> None:
-        for _ in range(calls):
-            plan(points, part, JOINTS, "proposed")
-
-    return n * calls / best_time(run, 5)
+    points, part = waypoints[: n + 1], first(limits, n)
+    calls = max(1, int(MIN_SECONDS / best_time(lambda: plan(points, part, JOINTS), 3)))
+    return n * calls / best_time(lambda: [plan(points, part, JOINTS) for _ in range(calls)], 5)
 
 
 def split_paths(rng: np.random.Generator, waypoints: np.ndarray, limits: SegmentLimits) -> tuple[list, list]:
@@ -52,9 +50,14 @@ def split_paths(rng: np.random.Generator, waypoints: np.ndarray, limits: Segment
     return paths, parts
 
 
+def row(mode: str, segments: int, seconds: float, ruckig: float, per_call: int | None) -> dict:
+    return {"mode": mode, "segments_per_call": per_call, "ptp_tui_segments_per_s": segments / seconds,
+            "ruckig_segments_per_s": ruckig, "ratio": segments / seconds / ruckig, "ptp_tui_us_per_call": 1e6 * seconds}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--segments", type=int, default=max(SIZES), help="segments ruckig plans (and the largest batch)")
+    parser.add_argument("--segments", type=int, default=max(SIZES), help="segments ruckig plans (the largest call)")
     parser.add_argument("--json", help="write the table here (default: results/planning.json)")
     args = parser.parse_args()
     rng = np.random.default_rng(SEED)
@@ -64,27 +67,21 @@ def main() -> None:
     inputs = ruckig_inputs(waypoints[:-1], waypoints[1:], limits)
     ruckig_seconds = best_time(lambda: ruckig_durations(inputs), 3)
     ruckig = n_total / ruckig_seconds
-    rows = []
-    for n in (s for s in SIZES if s <= n_total):
-        first = best_time(lambda: plan(waypoints[: n + 1], type(limits)(*(x[:n] for x in limits.quantities())), JOINTS), 3)
-        rate = ptp_rate(waypoints, limits, n, first)
-        rows.append({"mode": "plan", "segments_per_call": n, "ptp_tui_segments_per_s": rate, "ruckig_segments_per_s": ruckig,
-                     "ratio": rate / ruckig, "ptp_tui_us_per_call": 1e6 * n / rate})
+    rows = [row("plan", n, n / plan_rate(waypoints, limits, n), ruckig, n) for n in SIZES if n <= n_total]
     paths, parts = split_paths(rng, waypoints, limits)
     n_files = sum(len(p) - 1 for p in paths)
-    per_path = best_time(lambda: [plan(p, lim, JOINTS) for p, lim in zip(paths, parts)], 3)
-    together = best_time(lambda: plan_many(paths, parts, JOINTS), 3)
-    objects = best_time(lambda: list(plan_many(paths, parts, JOINTS)), 3)
-    modes = (("plan per path", per_path), ("plan_many", together), ("plan_many, then a Trajectory per path", objects))
-    for label, seconds in modes:
-        rows.append({"mode": f"{len(paths):,} paths: {label}", "segments_per_call": None if label == modes[0][0] else n_files,
-                     "ptp_tui_segments_per_s": n_files / seconds, "ruckig_segments_per_s": ruckig,
-                     "ratio": n_files / seconds / ruckig, "ptp_tui_us_per_call": 1e6 * seconds})
+    modes = {
+        "plan per path": (lambda: [plan(p, lim, JOINTS) for p, lim in zip(paths, parts)], None),
+        "plan_many": (lambda: plan_many(paths, parts, JOINTS), n_files),
+        "plan_many, then a Trajectory per path": (lambda: list(plan_many(paths, parts, JOINTS)), n_files),
+    }
+    for label, (action, per_call) in modes.items():
+        rows.append(row(f"{len(paths):,} paths: {label}", n_files, best_time(action, 3), ruckig, per_call))
     columns = {"mode": "", "segments_per_call": ",d", "ptp_tui_segments_per_s": ",.0f", "ruckig_segments_per_s": ",.0f",
                "ratio": ".2f", "ptp_tui_us_per_call": ",.1f"}
+    batches = [r["ratio"] for r in rows if r["segments_per_call"] == max(SIZES) or r["mode"].endswith("plan_many")]
     extra = {"seed": SEED, "ruckig_segments": n_total, "ruckig_seconds": ruckig_seconds,
-             "target": "ratio >= 5 for batches (largest plan call, plan_many)",
-             "met": min(r["ratio"] for r in rows if r["segments_per_call"] == max(SIZES) or r["mode"].endswith("plan_many")) >= 5.0}
+             "target": "ratio >= 5 for batches (the largest plan call, plan_many)", "met": min(batches) >= 5.0}
     report("planning", f"Planning speed: ptp_tui planner.plan (n segments per call) vs ruckig Ruckig.calculate "
            f"per segment, {n_total:,} random 6-DOF problems", rows, columns, extra, args.json)
 

@@ -1,4 +1,4 @@
-"""Start-up: whole-process wall time of `ptp --help`, `ptp plan` on the bundled example and `ptp tui` to its first screen.
+"""Start-up: whole-process wall time of `ptp --help`, `ptp plan` and `ptp tui` to its first screen.
 
 Each command runs as a fresh process (the venv's `ptp`), several times; the table gives the
 fastest and the median wall time and the peak RSS (os.wait4). A run under `python -X
@@ -129,10 +129,12 @@ def main() -> None:
                  "heavy_imports": ", ".join(heavy_imports(["-c", "import ptp_tui.cli, ptp_tui.tui.app"]))})
     rows.append({"command": "ptp tui (Table 6), footer drawn", "runs": len(tui), "min_s": min(t[1] for t in tui),
                  "median_s": statistics.median(t[1] for t in tui)})
-    columns = {"command": "", "runs": "d", "min_s": ".3f", "median_s": ".3f", "peak_rss_mib": ".0f", "heavy_imports": ""}
+    columns = {"command": "", "runs": "d", "min_s": ".3f", "median_s": ".3f", "peak_rss_mib": ".0f",
+               "heavy_imports": ""}
     plan_row = rows[1]
+    light = not {"textual", "plotext"} & set(plan_row["heavy_imports"].split(", "))
     extra = {"target": "ptp plan on the bundled example < 1 s whole process, without textual or plotext",
-             "met": plan_row["median_s"] < 1.0 and not {"textual", "plotext"} & set(plan_row["heavy_imports"].split(", "))}
+             "met": plan_row["median_s"] < 1.0 and light}
     report("startup", "Start-up: whole-process wall time", rows, columns, extra, args.json)
 
 

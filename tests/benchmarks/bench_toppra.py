@@ -106,7 +106,8 @@ def main() -> None:
     variants = {
         "as bundled (margin 0.2, accel_time 0.1 s)": robot,
         "margin 0": dataclasses.replace(robot, torque_margin=0.0),
-        "margin 0, accel_time 1 ms (almost no jerk limit)": dataclasses.replace(robot, torque_margin=0.0, accel_time=1e-3),
+        "margin 0, accel_time 1 ms (almost no jerk limit)":
+            dataclasses.replace(robot, torque_margin=0.0, accel_time=1e-3),
     }
     for label, bot in variants.items():
         ours, seconds = ptp_times(bot, waypoints)
