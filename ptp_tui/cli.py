@@ -359,6 +359,9 @@ def batch(
         bool | None, typer.Option("--verify/--no-verify", help="Check every limit and joint torque. [default: verify]")
     ] = None,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Output folder. [default: out/batch]")] = None,
+    torque_safe: Annotated[
+        bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
+    ] = False,
     workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
     force: Annotated[bool, typer.Option("--force", help="Replan inputs even if unchanged since their last success.")] = False,
     fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first input that fails.")] = False,
@@ -370,7 +373,8 @@ def batch(
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
     zone = (blend, tolerance)
-    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, zone, rate, degrees, verify, out))
+    options = (zone, rate, degrees, verify, torque_safe, out)
+    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))
     ready = guarded(2, lambda: prepare(job))
     typer.echo(
         f"{stamp()} job {job.name}: {len(ready.inputs)} inputs, {', '.join(job.methods)}, "
@@ -385,7 +389,8 @@ def batch(
 
 def batch_job(
     targets: list[str], robot: str | None, config: str | None, method: list[str] | None, accel: str | None,
-    zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, out: Path | None,
+    zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, torque_safe: bool,
+    out: Path | None,
 ) -> Any:
     """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags."""
     from ptp_tui.jobs import direct_job, read_job
@@ -398,7 +403,8 @@ def batch_job(
             "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--blend": zone[0],
             "--tolerance": zone[1], "--rate": rate, "--verify/--no-verify": verify, "--out": out,
         }
-        given = [flag for flag, value in {**flags, "--degrees": degrees or None}.items() if value is not None]
+        switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None}
+        given = [flag for flag, value in {**flags, **switches}.items() if value is not None]
         if given:
             raise PtpError(f"{jobs[0]}: {', '.join(given)} apply to waypoint files given directly; the job file sets them")
         return read_job(jobs[0])
@@ -406,7 +412,7 @@ def batch_job(
         raise PtpError("ptp batch: waypoint files need --robot (or give a job file, JOB.toml)")
     return direct_job(
         targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
-        verify is not False, zone[0] or "through", zone[1],
+        verify is not False, zone[0] or "through", zone[1], torque_safe,
     )
 
 

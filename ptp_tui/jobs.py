@@ -39,7 +39,9 @@ from typing import Any
 from ptp_tui.errors import PtpError
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
-JOB_KEYS = {*REQUIRED_KEYS, "config", "methods", "accel", "blend", "tolerance", "rate", "verify", "degrees"}
+JOB_KEYS = {
+    *REQUIRED_KEYS, "config", "methods", "accel", "blend", "tolerance", "rate", "verify", "degrees", "torque_safe",
+}
 # Per-input tables, in the order they are written: segments last, as the mark of a finished input.
 TABLES = ("samples", "verify", "segments")
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
@@ -72,6 +74,7 @@ class Job:
     rate: float = 0.0
     verify: bool = True
     degrees: bool = False
+    torque_safe: bool = False  # point-to-point segments beyond rated torque slowed until they pass (torque_safe.py)
 
 
 def read_job(path: str | Path) -> Job:
@@ -110,6 +113,7 @@ def read_job(path: str | Path) -> Job:
         rate=_rate(path, raw.get("rate", 0.0)),
         verify=_flag(path, "verify", raw.get("verify", True)),
         degrees=_flag(path, "degrees", raw.get("degrees", False)),
+        torque_safe=_flag(path, "torque_safe", raw.get("torque_safe", False)),
     )
 
 
@@ -234,10 +238,12 @@ def prepare(job: Job) -> Batch:
         )
     if not robot.has_dynamics:
         robot.config(job.config)
+    if job.torque_safe and not robot.has_dynamics:
+        raise PtpError(f"job {job.name}: torque_safe needs a robot with a dynamic model (a URDF); {robot.name} has none")
     params = {
         "version": __version__, "robot": robot_digest(robot.folder), "config": job.config, "accel": job.accel,
         "blend": job.blend, "tolerance": job.tolerance, "methods": job.methods, "rate": job.rate,
-        "verify": job.verify, "degrees": job.degrees,
+        "verify": job.verify, "degrees": job.degrees, "torque_safe": job.torque_safe,
     }
     fingerprint = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()
     return Batch(job, robot.folder, expand_inputs(job), fingerprint, run_parameters(robot, job.config, job.accel))
@@ -429,6 +435,12 @@ def plan_and_write(
         else:
             traj = plan_robot(robot, points.positions, method, job.config, job.accel, job.blend, zone)
             seconds = time.perf_counter() - start
+        if job.torque_safe:
+            from ptp_tui.torque_safe import torque_safe_plans
+
+            start = time.perf_counter()
+            (safe,) = torque_safe_plans(robot, [traj], job.config, job.accel, job.rate)
+            traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
         rows.append({
             **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
             "n_segments": traj.n_segments, "total_time": traj.total_time,
@@ -603,7 +615,7 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
     job = batch.job
     params = {
         "job": job.name, "blend": job.blend, "tolerance": job.tolerance, "rate": job.rate, "verify": job.verify,
-        "degrees": job.degrees,
+        "degrees": job.degrees, "torque_safe": job.torque_safe,
     }
     rows = [{**row, **params} for o in outcomes for row in o.rows]
     try:
@@ -677,10 +689,11 @@ def summary_json(result: Result) -> dict[str, Any]:
 def direct_job(
     patterns: list[str], robot: str, output: Path, config: str | None, methods: list[str] | None,
     accel: str, rate: float, degrees: bool, verify: bool, blend: str = "through", tolerance: str | None = None,
+    torque_safe: bool = False,
 ) -> Job:
     """A job from waypoint files or globs named on the command line (relative to the current folder)."""
     return check_job(
         "ptp batch", name="batch", robot=robot, inputs=tuple(patterns), folder=Path.cwd(), output=output.resolve(),
         config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=_rate("ptp batch", rate),
-        degrees=degrees, verify=verify, blend=blend, tolerance=tolerance,
+        degrees=degrees, verify=verify, blend=blend, tolerance=tolerance, torque_safe=torque_safe,
     )

@@ -323,6 +323,7 @@ RUNS_SCHEMA = {
     "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
     "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
     "blend": pl.String, "tolerance": pl.String, "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
+    "torque_safe": pl.Boolean,
 }
 
 

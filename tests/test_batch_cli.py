@@ -166,6 +166,8 @@ def test_a_held_lock_makes_a_second_run_exit_2_at_once(tmp_path):
         (["none/*.csv", "-r", "paper6"], "match no files"),
         (["job.toml", "--workers", "0"], "--workers must be at least 1"),
         (["missing.toml"], "no such job file"),
+        (["job.toml", "--torque-safe"], "--torque-safe apply to waypoint files given directly"),
+        (["inputs/*.csv", "-r", "paper6", "--torque-safe"], "torque_safe needs a robot with a dynamic model"),
     ],
 )
 def test_bad_arguments_exit_2_with_one_line(tmp_path, monkeypatch, args, message):
@@ -198,6 +200,22 @@ def test_direct_files_with_defaults(tmp_path, monkeypatch):
     runs = pl.read_parquet(out / "runs.parquet")
     assert runs["source"].to_list() == ["inputs/wp_000.csv", "inputs/wp_001.csv"]
     assert runs["method"].unique().to_list() == ["proposed"]
+
+
+def test_torque_safe_batch_on_the_puma_passes_where_the_plain_one_fails(tmp_path, monkeypatch):
+    """The PUMA 560's j1 friction exceeds the 20 % margin: plain plans fail torque verification, safe ones pass."""
+    monkeypatch.chdir(tmp_path)
+    table6 = str(ROOT / "jobs" / "table6.csv")
+    plain = runner.invoke(app, ["batch", table6, "-r", "puma560", "-o", "plain"])
+    safe = runner.invoke(app, ["batch", table6, "-r", "puma560", "-o", "safe", "--torque-safe"])
+    assert plain.exit_code == 1 and safe.exit_code == 0, safe.output
+    runs = {name: pl.read_parquet(tmp_path / name / "runs.parquet").row(0, named=True) for name in ("plain", "safe")}
+    assert runs["plain"]["verified"] is False and runs["safe"]["verified"] is True
+    assert runs["safe"]["torque_safe"] is True and runs["plain"]["torque_safe"] is False
+    assert runs["safe"]["total_time"] > runs["plain"]["total_time"]
+    verify = pl.read_parquet(next((tmp_path / "safe").glob("verify-*.parquet")))
+    torque = verify.filter(pl.col("quantity") == "torque")
+    assert torque.height > 0 and torque["utilisation"].max() <= 1.0 + 1e-6
 
 
 def test_bundled_table6_job_as_a_subprocess(tmp_path):
