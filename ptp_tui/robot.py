@@ -126,13 +126,11 @@ def list_robots() -> list[Path]:
 
 
 def resolve(robot: str | Path) -> Path:
-    """A robot folder from a path or a bundled robot's name."""
+    """A robot folder from a path, a folder name under ./robots, or a bundled robot's name (in that order)."""
     path = Path(robot)
-    if (path / SHEET).is_file():
-        return path
-    bundled = bundled_robots_dir() / str(robot)
-    if (bundled / SHEET).is_file():
-        return bundled
+    for folder in (path, Path("robots") / path, bundled_robots_dir() / path):
+        if (folder / SHEET).is_file():
+            return folder
     if path.is_dir():
         raise PtpError(f"{path}: not a robot folder (no {SHEET} in it)")
     names = ", ".join(p.name for p in list_robots()) or "none"

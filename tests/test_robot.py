@@ -3,6 +3,7 @@
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -109,3 +110,13 @@ def test_readme_table6_times_on_the_real_robots():
         times = [*proposed.durations, proposed.total_time]
         assert [rows[k][c] for k in [*map(str, range(1, 9)), "total"]] == [round(t, 4) for t in times]
         assert rows["reference total"][c] == round(reference.total_time, 4)
+
+
+def test_a_robot_is_found_by_name_under_the_working_folders_robots(tmp_path, monkeypatch):
+    import shutil
+
+    shutil.copytree(ROOT / "robots" / "paper6", tmp_path / "robots" / "mine")
+    monkeypatch.chdir(tmp_path)
+    assert load_robot("mine").folder == Path("robots") / "mine"
+    with pytest.raises(PtpError, match="no bundled robot of that name"):
+        load_robot("yours")
