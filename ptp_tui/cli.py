@@ -312,7 +312,7 @@ def limits(
     from ptp_tui.robot import load_robot
 
     bot = guarded(2, lambda: load_robot(robot))
-    configurations = [guarded(2, lambda: parse_configuration(text, bot, degrees)) for text in at or []]
+    configurations = [guarded(2, lambda t=text: parse_configuration(t, bot, degrees)) for text in at or []]
     summary = guarded(2, lambda: limits_summary(bot, configurations))
     if as_json:
         typer.echo(json.dumps(summary, indent=2))

@@ -15,7 +15,7 @@ def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         return {m: (t / times[0] if times[0] > 0 else None) for m, t in zip(methods, times)}
 
     segments = []
-    for k, seg in enumerate(base["segments"]):
+    for k in range(len(base["segments"])):
         times = [s["segments"][k]["duration"] for s in summaries]
         segments.append({"segment": k, "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
     totals = [s["total_time"] for s in summaries]

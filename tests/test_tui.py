@@ -4,10 +4,8 @@ import asyncio
 import os
 import pty
 import select
-import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import polars as pl
