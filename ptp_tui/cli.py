@@ -138,7 +138,7 @@ def plan(
     check_rate(rate)
     zone = check_blend(methods, blend, tolerance)
     bot = guarded(2, lambda: load_robot(robot))
-    points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees))
+    points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic))
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
     safe = []
     if torque_safe:
@@ -482,7 +482,7 @@ def tui(
             fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
         source = EXAMPLE if path is None else path
         bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
-        points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees))
+        points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees, bot.prismatic))
         guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel, blend, zone))
     from ptp_tui.tui.app import PtpApp
 

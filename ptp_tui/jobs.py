@@ -324,7 +324,9 @@ def plan_together(batch: Batch, items: list[Input]) -> dict[str, Prepared]:
     read, limits = {}, {}
     for item in items:
         try:
-            read[item.source] = read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+            read[item.source] = read_waypoints(
+                item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
+            )
             limits[item.source] = segment_limits(robot, read[item.source].positions, job.config, job.accel)
         except Exception:  # any failure: run_input meets it again on its own and records it
             read.pop(item.source, None)
@@ -425,7 +427,9 @@ def plan_and_write(
 
     job = batch.job
     robot = worker_robot(batch.robot_folder)
-    points = ready.points if ready else read_waypoints(item.path, robot.joint_names, robot.position_limits, job.degrees)
+    points = ready.points if ready else read_waypoints(
+        item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
+    )
     zone = job_zone(item.source, job)
     trajs, rows = [], []
     for method in job.methods:

@@ -100,6 +100,11 @@ class Robot:
         return self.model is not None
 
     @property
+    def prismatic(self) -> tuple[bool, ...]:
+        """Per joint, whether it moves in metres (prismatic) rather than radians."""
+        return tuple(j.prismatic for j in self.joints)
+
+    @property
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits per joint (inf where none is known)."""
         return (np.array([j.position_min for j in self.joints]), np.array([j.position_max for j in self.joints]))

@@ -36,8 +36,12 @@ def read_waypoints(
     joint_names: tuple[str, ...],
     limits: tuple[np.ndarray, np.ndarray] | None = None,
     degrees: bool = False,
+    prismatic: tuple[bool, ...] | None = None,
 ) -> Waypoints:
-    """Read and check a waypoint file for a robot with these joints and position limits."""
+    """Read and check a waypoint file for a robot with these joints and position limits.
+
+    `degrees` converts the angles of revolute joints; the columns of `prismatic` joints stay in metres.
+    """
     path = Path(path)
     if path.is_dir():
         raise PtpError(f"{path}: is a folder; give one waypoint file (ptp batch plans many)")
@@ -51,12 +55,13 @@ def read_waypoints(
         where = f"line {header_line}"
     order = _column_order(path, where, header, rows, joint_names)
     values = np.array([[row[c] for c in order] for row in rows], float).reshape(len(rows), len(joint_names))
+    linear = np.array(prismatic if prismatic is not None else [False] * len(joint_names), bool)
     if degrees:
-        values = np.deg2rad(values)
+        values[:, ~linear] = np.deg2rad(values[:, ~linear])
     if len(values) < 2:
         raise PtpError(f"{path}: {len(values)} waypoint(s); a trajectory needs at least two")
     if limits is not None:
-        _check_limits(path, values, lines, joint_names, limits, degrees)
+        _check_limits(path, values, lines, joint_names, limits, degrees, linear)
     _check_steps(path, values, lines, joint_names)
     return Waypoints(values, tuple(joint_names), str(path), tuple(lines))
 
@@ -189,6 +194,7 @@ def _check_limits(
     names: tuple[str, ...],
     limits: tuple[np.ndarray, np.ndarray],
     degrees: bool,
+    linear: np.ndarray,
 ) -> None:
     low, high = limits
     outside = (values < low) | (values > high)
@@ -196,10 +202,11 @@ def _check_limits(
         return
     row, col = map(int, np.argwhere(outside)[0])
     value = values[row, col]
+    unit = "m" if linear[col] else "rad"
     hint = ""
-    if not degrees and abs(value) > 2 * math.pi:
+    if not degrees and not linear[col] and abs(value) > 2 * math.pi:
         hint = "; these look like degrees: use --degrees"
     raise PtpError(
-        f"{path}: line {lines[row]}, joint {names[col]}: {value:.6g} rad is outside the position limits "
-        f"[{low[col]:.6g}, {high[col]:.6g}] rad{hint}"
+        f"{path}: line {lines[row]}, joint {names[col]}: {value:.6g} {unit} is outside the position limits "
+        f"[{low[col]:.6g}, {high[col]:.6g}] {unit}{hint}"
     )

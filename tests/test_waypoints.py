@@ -106,3 +106,25 @@ def test_parquet_nan_cell(tmp_path):
     pl.DataFrame({"a": [0.0, float("nan")], "b": [0.0, 1.0], "c": [0.0, 1.0]}).write_parquet(path)
     with pytest.raises(PtpError, match="row 2, a"):
         read_waypoints(path, NAMES, LIMITS)
+
+
+def test_degrees_leave_prismatic_joints_in_metres(tmp_path):
+    from conftest import ROOT
+    from ptp_tui.robot import load_robot
+
+    arm7 = load_robot(ROOT / "tests" / "data" / "robots" / "arm7")
+    assert arm7.prismatic[0] and not any(arm7.prismatic[1:])
+    path = tmp_path / "wp.csv"
+    path.write_text(",".join(arm7.joint_names) + "\n0.1,0,0,0,0,0,0\n0.5,30,20,10,0,0,0\n")
+    wp = read_waypoints(path, arm7.joint_names, arm7.position_limits, True, arm7.prismatic)
+    np.testing.assert_allclose(wp.positions[1, :4], [0.5, math.pi / 6, math.pi / 9, math.pi / 18], rtol=1e-15)
+    assert wp.positions[0, 0] == 0.1
+
+
+def test_a_prismatic_joint_outside_its_limits_is_reported_in_metres(tmp_path):
+    path = tmp_path / "wp.csv"
+    path.write_text("a,b,c\n0,0,0\n9,0,0\n")
+    with pytest.raises(PtpError) as err:
+        read_waypoints(path, NAMES, LIMITS, False, (True, False, False))
+    assert "joint a: 9 m is outside the position limits [-3, 3] m" in str(err.value)
+    assert "degrees" not in str(err.value)

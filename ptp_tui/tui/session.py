@@ -115,7 +115,7 @@ class Session:
         from ptp_tui.waypoints import read_waypoints
 
         bot = robot if isinstance(robot, Robot) else load_robot(robot)
-        points = read_waypoints(path, bot.joint_names, bot.position_limits, degrees)
+        points = read_waypoints(path, bot.joint_names, bot.position_limits, degrees, bot.prismatic)
         return self.add_plans(str(path), points.positions, bot, config, methods, accel, blend, zone)
 
     def add_plans(
