@@ -112,8 +112,8 @@ def format_limits(summary: dict[str, Any]) -> str:
                     f"{j['max_jerk']:>11.3f}"
                 )
             continue
-        rad = ", ".join(f"{x:.6g}" for x in conf["q"])
-        deg = ", ".join(f"{x:.6g}" if j["prismatic"] else f"{math.degrees(x):.4g}" for j, x in zip(joints, conf["q"]))
+        rad = ", ".join(f"{x:.6g}" + (" m" if j["prismatic"] else "") for j, x in zip(joints, conf["q"]))
+        deg = ", ".join(f"{x:.6g} m" if j["prismatic"] else f"{math.degrees(x):.4g}" for j, x in zip(joints, conf["q"]))
         lines.append(f"{conf['name']}: q = ({rad}) rad = ({deg}) deg")
         lines.append(
             f"{'joint':<{w}} {'B_ii kg m2':>11} {'g(q) N m':>10} {'rated N m':>10} {'margin N m':>11} "

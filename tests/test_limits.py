@@ -322,3 +322,12 @@ def test_limits_command_errors_are_one_line(args, expected):
     assert run.returncode == 2 and run.stdout == ""
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and expected in lines[0]
+
+
+def test_limits_table_gives_prismatic_positions_in_metres():
+    from ptp_tui.api import limits_summary
+    from ptp_tui.report import format_limits
+
+    text = format_limits(limits_summary(LOADED["arm7"], [np.array([0.5, 0, 0, 0, 0, 0, 0.0])]))
+    assert "q = (0.5 m, 0, 0, 0, 0, 0, 0) rad = (0.5 m, 0, 0, 0, 0, 0, 0) deg" in text
+    assert "prismatic (lift): q in m" in text
