@@ -9,27 +9,60 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Annotated, Any, Callable, Iterator, NoReturn
 
 import typer
+from typer.core import TyperGroup
 
+from ptp_tui import __version__
 from ptp_tui.errors import PtpError
 
+state = {"debug": False}
+
+
+class PtpGroup(TyperGroup):
+    """The `ptp` command group: `--debug` is accepted after the command as well as before it, and --help
+    names every value by its parameter (ROBOT, WORKERS, TARGETS...), not by its Python type (<str>)."""
+
+    def __init__(self, **attrs: Any) -> None:
+        super().__init__(**attrs)
+        for command in self.commands.values():
+            for param in command.params:
+                if param.metavar is None and not getattr(param, "is_flag", False):
+                    param.metavar = param.name.upper()
+
+    def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
+        head = args[: args.index("--")] if "--" in args else args
+        state["debug"] = "--debug" in head
+        return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
+
+
 app = typer.Typer(
+    cls=PtpGroup,
     help="Jerk-limited point-to-point trajectories for industrial robots, under joint limits.",
     no_args_is_help=True,
-    add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts are plain: "[default: ...]" must print as written
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
-state = {"debug": False}
+
+
+def no_color() -> bool:
+    """True when the NO_COLOR convention (no-color.org: set and not empty) asks for plain text."""
+    return os.environ.get("NO_COLOR", "") != ""
+
+
+def error_line(message: str) -> None:
+    """Print `error: message` to stderr, red on a terminal unless NO_COLOR is set."""
+    typer.secho(f"error: {message}", fg=typer.colors.RED, err=True, color=False if no_color() else None)
 
 
 def fail(message: str, code: int = 1) -> NoReturn:
     """Print one error line to stderr and exit with `code`."""
-    typer.secho(f"error: {message}", fg=typer.colors.RED, err=True)
+    error_line(message)
     raise typer.Exit(code)
 
 
@@ -48,33 +81,62 @@ def os_message(exc: OSError) -> str:
     return f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc.strerror or exc)
 
 
+def print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"ptp {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def main_options(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks for errors.")] = False) -> None:
+def main_options(
+    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks for errors (also after the command).")] = False,
+    version: Annotated[
+        bool, typer.Option("--version", "-V", callback=print_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
     """Plan, check and browse jerk-limited robot trajectories."""
-    state["debug"] = debug
+    state["debug"] = state["debug"] or debug
 
 
-RobotArg = Annotated[str, typer.Option("--robot", "-r", help="Bundled robot name (see `ptp robots`) or a robot folder.")]
-ConfigOpt = Annotated[str | None, typer.Option("--config", "-c", help="Configuration of a tabulated robot (e.g. A, B, C).")]
+# The library's api.METHODS, limits.ACCEL_MODES and continuous.BLENDS, spelled out here so that
+# `ptp --help` loads no numpy (tests/test_cli_conventions.py checks they match).
+METHOD_NAMES = ("proposed", "reference", "continuous")
+ACCEL_NAMES = ("paper", "coupled")
+BLEND_NAMES = ("through", "zone")
+
+
+def choices(values: tuple[str, ...]) -> dict[str, Any]:
+    """typer.Option settings that show the allowed values in --help and complete them in the shell."""
+    return {"metavar": f"[{'|'.join(values)}]", "autocompletion": lambda incomplete: [v for v in values if v.startswith(incomplete)]}
+
+
+RobotArg = Annotated[str, typer.Option("--robot", "-r", metavar="ROBOT", help="Bundled robot name (see `ptp robots`) or a robot folder.")]
+ConfigOpt = Annotated[str | None, typer.Option("--config", "-c", metavar="NAME", help="Configuration of a tabulated robot (e.g. A, B, C).")]
 MethodOpt = Annotated[
     list[str] | None,
     typer.Option(
-        "--method", "-m", help="proposed, reference or continuous; repeat to compare them. [default: proposed]"
+        "--method", "-m", help="Planning method; repeat to compare them. [default: proposed]", **choices(METHOD_NAMES)
     ),
 ]
 BlendOpt = Annotated[
-    str, typer.Option("--blend", help="Continuous method: pass waypoints exactly (through) or round corners (zone).")
+    str,
+    typer.Option(
+        "--blend", help="Continuous method: pass waypoints exactly (through) or round corners (zone).", **choices(BLEND_NAMES)
+    ),
 ]
 ToleranceOpt = Annotated[
     str | None,
     typer.Option(
         "--tolerance",
+        metavar="T",
         help="Zone blending: deviation allowed at each waypoint, rad (0.01), rad per joint (0.01,0.02,...) "
         "or a percentage of the segment (10%).",
     ),
 ]
-AccelOpt = Annotated[str, typer.Option("--accel", help="Acceleration limits of dynamic robots: paper or coupled.")]
-RateOpt = Annotated[float, typer.Option("--rate", help="Sample rate of samples.parquet in Hz (0: no samples).")]
+AccelOpt = Annotated[
+    str, typer.Option("--accel", help="Acceleration limits of dynamic robots: per joint, as in the paper, or from the whole torque vector.", **choices(ACCEL_NAMES))
+]
+RateOpt = Annotated[float, typer.Option("--rate", metavar="HZ", help="Sample rate of samples.parquet in Hz (0: no samples).")]
 
 
 def check_rate(rate: float) -> float:
@@ -350,8 +412,10 @@ def batch(
     robot: Annotated[str | None, typer.Option("--robot", "-r", help="Robot of waypoint files given directly.")] = None,
     config: ConfigOpt = None,
     method: MethodOpt = None,
-    accel: Annotated[str | None, typer.Option("--accel", help="paper or coupled. [default: paper]")] = None,
-    blend: Annotated[str | None, typer.Option("--blend", help="Continuous method: through or zone. [default: through]")] = None,
+    accel: Annotated[str | None, typer.Option("--accel", help="[default: paper]", **choices(ACCEL_NAMES))] = None,
+    blend: Annotated[
+        str | None, typer.Option("--blend", help="Continuous method. [default: through]", **choices(BLEND_NAMES))
+    ] = None,
     tolerance: Annotated[str | None, typer.Option("--tolerance", help="Zone blending: 0.01, 0.01,0.02,... or 10%.")] = None,
     rate: Annotated[float | None, typer.Option("--rate", help="Samples per second (0: none). [default: 0]")] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="The files' angles are in degrees.")] = False,
@@ -455,7 +519,8 @@ def tui(
     ] = None,
     config: ConfigOpt = None,
     method: Annotated[
-        list[str] | None, typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.")
+        list[str] | None,
+        typer.Option("--method", "-m", help="Method to plan with; repeat for more. Default: all.", **choices(METHOD_NAMES)),
     ] = None,
     accel: AccelOpt = "paper",
     blend: BlendOpt = "through",
@@ -491,13 +556,12 @@ def tui(
 def main() -> None:
     """Console entry point."""
     try:
-        app()
+        app(prog_name="ptp")  # the same usage lines and completion variable under python -m ptp_tui
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)
     except Exception as exc:  # a bug, not a user error: one line, the traceback only with --debug
         if state["debug"]:
             raise
-        message = f"error: internal error ({type(exc).__name__}: {exc}); rerun with --debug and report it"
-        typer.secho(message, fg=typer.colors.RED, err=True)
+        error_line(f"internal error ({type(exc).__name__}: {exc}); rerun with --debug and report it")
         sys.exit(1)
