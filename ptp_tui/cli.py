@@ -19,6 +19,7 @@ from typer.core import TyperGroup
 
 from ptp_tui import __version__
 from ptp_tui.errors import PtpError
+from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES, METHOD_NAMES
 
 state = {"debug": False}
 
@@ -89,20 +90,21 @@ def print_version(value: bool) -> None:
 
 @app.callback()
 def main_options(
+    ctx: typer.Context,
     debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks for errors (also after the command).")] = False,
     version: Annotated[
         bool, typer.Option("--version", "-V", callback=print_version, is_eager=True, help="Print the version and exit.")
     ] = False,
 ) -> None:
-    """Plan, check and browse jerk-limited robot trajectories."""
+    """Plan, check and browse jerk-limited robot trajectories.
+
+    Defaults for the planning flags may come from a ptp.toml file: $PTP_CONFIG, ./ptp.toml, then
+    $XDG_CONFIG_HOME/ptp/ptp.toml or ~/.config/ptp/ptp.toml (the first found); flags override it."""
+    from ptp_tui.config import default_map
+
     state["debug"] = state["debug"] or debug
-
-
-# The library's api.METHODS, limits.ACCEL_MODES and continuous.BLENDS, spelled out here so that
-# `ptp --help` loads no numpy (tests/test_cli_conventions.py checks they match).
-METHOD_NAMES = ("proposed", "reference", "continuous")
-ACCEL_NAMES = ("paper", "coupled")
-BLEND_NAMES = ("through", "zone")
+    options = {name: {p.name for p in c.params if p.param_type_name == "option"} for name, c in ctx.command.commands.items()}
+    ctx.default_map = guarded(2, lambda: default_map(options))
 
 
 def choices(values: tuple[str, ...]) -> dict[str, Any]:
@@ -408,6 +410,7 @@ def parse_configuration(text: str, robot: Any, degrees: bool) -> Any:
 
 @app.command()
 def batch(
+    ctx: typer.Context,
     targets: Annotated[list[str], typer.Argument(help="A job file (JOB.toml), or waypoint files and globs with --robot.")],
     robot: Annotated[str | None, typer.Option("--robot", "-r", help="Robot of waypoint files given directly.")] = None,
     config: ConfigOpt = None,
@@ -437,7 +440,9 @@ def batch(
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
     zone = (blend, tolerance)
-    options = (zone, rate, degrees, verify, torque_safe, out)
+    from ptp_tui.config import from_config
+
+    options = (zone, rate, degrees, verify, torque_safe, out, from_config(ctx))
     job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))
     ready = guarded(2, lambda: prepare(job))
     typer.echo(
@@ -454,9 +459,10 @@ def batch(
 def batch_job(
     targets: list[str], robot: str | None, config: str | None, method: list[str] | None, accel: str | None,
     zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, torque_safe: bool,
-    out: Path | None,
+    out: Path | None, configured: frozenset[str] = frozenset(),
 ) -> Any:
-    """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags."""
+    """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags
+    (`configured`: the options set by the config file, which a job file overrides)."""
     from ptp_tui.jobs import direct_job, read_job
 
     jobs = [t for t in targets if t.endswith(".toml")]
@@ -468,7 +474,8 @@ def batch_job(
             "--tolerance": zone[1], "--rate": rate, "--verify/--no-verify": verify, "--out": out,
         }
         switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None}
-        given = [flag for flag, value in {**flags, **switches}.items() if value is not None]
+        named = {**flags, **switches}.items()
+        given = [flag for flag, value in named if value is not None and option_name(flag) not in configured]
         if given:
             raise PtpError(f"{jobs[0]}: {', '.join(given)} apply to waypoint files given directly; the job file sets them")
         return read_job(jobs[0])
@@ -478,6 +485,11 @@ def batch_job(
         targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
         verify is not False, zone[0] or "through", zone[1], torque_safe,
     )
+
+
+def option_name(flag: str) -> str:
+    """The parameter name of a flag: --torque-safe is torque_safe, --verify/--no-verify is verify."""
+    return flag.split("/")[0].lstrip("-").replace("-", "_")
 
 
 @contextlib.contextmanager
@@ -507,6 +519,7 @@ def batch_progress(total: int) -> Iterator[Callable[[Any], None]]:
 
 @app.command()
 def tui(
+    ctx: typer.Context,
     path: Annotated[
         Path | None,
         typer.Argument(
@@ -539,7 +552,9 @@ def tui(
         fail(f"{path}: no such results folder or waypoint file", 1)
     session = Session()
     if path is not None and path.is_dir():
-        if robot is not None:
+        from ptp_tui.config import from_config
+
+        if robot is not None and "robot" not in from_config(ctx):
             fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
         guarded(1, lambda: session.add_results(path))
     else:

@@ -8,6 +8,7 @@ from hypothesis import HealthCheck, settings
 
 ROOT = Path(__file__).resolve().parent.parent
 TABLE6 = ROOT / "jobs" / "table6.csv"
+os.environ["PTP_CONFIG"] = os.devnull  # no ptp.toml of the user's or a project's changes what the tests see
 
 # PTP_EXAMPLES raises the number of hypothesis examples, e.g. PTP_EXAMPLES=2000 for a long run.
 settings.register_profile(

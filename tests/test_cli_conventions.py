@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 
 import ptp_tui
 from conftest import ROOT, TABLE6
-from ptp_tui import cli
+from ptp_tui import names
 from ptp_tui.cli import app
 
 runner = CliRunner()
@@ -98,7 +98,7 @@ def test_shell_completion_is_offered_and_completes_the_allowed_values():
     script = ptp("--show-completion", "bash", env={"SHELL": "/bin/bash"})
     assert script.returncode == 0 and "_ptp_completion" in script.stdout
     complete = {"_PTP_COMPLETE": "complete_bash", "COMP_WORDS": "ptp plan x.csv --method ", "COMP_CWORD": "4"}
-    assert ptp(env=complete).stdout.split() == list(cli.METHOD_NAMES)
+    assert ptp(env=complete).stdout.split() == list(names.METHOD_NAMES)
     complete.update(COMP_WORDS="ptp batch --accel c", COMP_CWORD="3")
     assert ptp(env=complete).stdout.split() == ["coupled"]
 
@@ -111,7 +111,7 @@ def test_the_cli_names_are_the_librarys():
     from ptp_tui.continuous import BLENDS
     from ptp_tui.limits import ACCEL_MODES
 
-    assert (cli.METHOD_NAMES, cli.ACCEL_NAMES, cli.BLEND_NAMES) == (METHODS, ACCEL_MODES, BLENDS)
+    assert (names.METHOD_NAMES, names.ACCEL_NAMES, names.BLEND_NAMES) == (METHODS, ACCEL_MODES, BLENDS)
 
 
 @pytest.mark.parametrize("command", ["plan", "batch", "tui"])
