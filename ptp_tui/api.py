@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,6 +13,10 @@ from ptp_tui.planner import METHODS as POINT_TO_POINT
 from ptp_tui.planner import Trajectory, plan
 from ptp_tui.robot import Robot
 from ptp_tui.zone import Zone
+
+if TYPE_CHECKING:
+    from ptp_tui.torque_safe import TorqueSafePlan
+    from ptp_tui.verify import VerifyReport
 
 METHODS = (*POINT_TO_POINT, "continuous")  # every method plan_robot plans with
 
@@ -36,6 +41,47 @@ def plan_robot(
 
         return plan_on_robot(robot, np.asarray(positions, float), limits, blend, zone)
     return plan(positions, limits, robot.joint_names, method)
+
+
+@dataclass(frozen=True)
+class CheckedPlan:
+    """What `plan_checked` returns: the trajectory, what made it torque-safe and its verification report."""
+
+    trajectory: Trajectory | ContinuousTrajectory
+    report: VerifyReport | None  # None with verify=False
+    torque_safe: TorqueSafePlan | None  # None with torque_safe=False
+
+    @property
+    def ok(self) -> bool:
+        """True when the trajectory was verified and passed every check."""
+        return self.report is not None and self.report.ok
+
+
+def plan_checked(
+    robot: Robot,
+    positions: np.ndarray,
+    method: str = "proposed",
+    config: str | None = None,
+    accel: str = "paper",
+    blend: str = "through",
+    zone: Zone | None = None,
+    *,
+    torque_safe: bool = False,
+    verify: bool = True,
+    rate: float = 1000.0,
+) -> CheckedPlan:
+    """Plan, make torque-safe (if asked) and verify in one call, as `ptp plan [--torque-safe]` does.
+
+    `rate` (Hz) is the sample grid of the torque and limit checks, on top of every phase boundary.
+    """
+    from ptp_tui.torque_safe import torque_safe_plans
+    from ptp_tui.verify import verify_plan
+
+    traj = plan_robot(robot, positions, method, config, accel, blend, zone)
+    safe = torque_safe_plans(robot, [traj], config, accel, rate)[0] if torque_safe else None
+    traj = safe.trajectory if safe is not None else traj
+    report = verify_plan(robot, traj, config, accel, rate) if verify else None
+    return CheckedPlan(traj, report, safe)
 
 
 def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, Any]]:

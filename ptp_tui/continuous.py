@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from ptp_tui.errors import PtpError
-from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
+from ptp_tui.planner import SegmentLimits, State, Trajectory, check_waypoints, plan
 from ptp_tui.profile import plan_profiles
 from ptp_tui.robot import Robot
 
@@ -654,8 +654,9 @@ def plan_continuous(
 
     if blend not in BLENDS:
         raise PtpError(f"unknown blend {blend!r}; expected one of {', '.join(BLENDS)}")
-    waypoints = np.asarray(waypoints, float)
+    waypoints = check_waypoints(waypoints, joint_names)
     n_j = waypoints.shape[1]
+    limits = limits.per_segment(len(waypoints) - 1, n_j)
     bounds = position_limits or (np.full(n_j, -np.inf), np.full(n_j, np.inf))
     base = base if base is not None else plan(waypoints, limits, joint_names, "proposed")
     if blend == "through":

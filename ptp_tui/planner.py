@@ -29,11 +29,21 @@ ROW_LOOP = 256  # rows from which row_reduce loops over columns instead of reduc
 
 @dataclass(frozen=True)
 class SegmentLimits:
-    """Per-segment joint limits used for planning, each of shape (n_segments, n_joints)."""
+    """Per-segment joint limits used for planning, each of shape (n_segments, n_joints).
+
+    Per-joint vectors (n_joints,) or one number for every joint are accepted too: the planners
+    apply them to every segment (`per_segment`)."""
 
     velocity: np.ndarray
     acceleration: np.ndarray
     jerk: np.ndarray
+
+    def per_segment(self, n_segments: int, n_joints: int) -> SegmentLimits:
+        """These limits as (n_segments, n_joints) arrays; a shape that does not fit is a PtpError naming it."""
+        shape = (n_segments, n_joints)
+        if getattr(self.velocity, "shape", 0) == getattr(self.acceleration, "shape", 0) == getattr(self.jerk, "shape", 0) == shape:
+            return self  # already per segment: no copy (plan_many meets this once per path)
+        return SegmentLimits(*(_per_segment(q, x, shape) for q, x in zip(QUANTITIES, self.quantities())))
 
     def smallest(self) -> SegmentLimits:
         """Every joint given the smallest limit of all joints in its segment (the reference method)."""
@@ -41,6 +51,23 @@ class SegmentLimits:
 
     def quantities(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self.velocity, self.acceleration, self.jerk
+
+
+QUANTITIES = ("velocity", "acceleration", "jerk")
+
+
+def _per_segment(quantity: str, value: Any, shape: tuple[int, int]) -> np.ndarray:
+    """One limit quantity broadcast from (), (n_joints,) or (n_segments, n_joints) to `shape`."""
+    try:
+        x = np.asarray(value, float)
+    except (TypeError, ValueError):
+        raise PtpError(f"SegmentLimits.{quantity}: not an array of numbers ({type(value).__name__})") from None
+    if x.shape not in ((), shape[1:], shape):
+        raise PtpError(
+            f"SegmentLimits.{quantity} has shape {x.shape}; expected ({shape[1]},), one limit per joint for every "
+            f"segment, or {shape}, per segment and joint"
+        )
+    return np.broadcast_to(x, shape).copy()
 
 
 @dataclass(frozen=True)
@@ -160,6 +187,17 @@ def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> 
         return np.minimum(limit / demand, 1.0)
 
 
+def check_waypoints(waypoints: Any, joint_names: Sequence[str]) -> np.ndarray:
+    """`waypoints` as a float array (n_points >= 1, n_joints), or a PtpError naming the shape it has."""
+    points = np.asarray(waypoints, float)
+    if points.ndim != 2 or points.shape[0] < 1 or points.shape[1] != len(joint_names):
+        raise PtpError(
+            f"waypoints have shape {points.shape}; expected (n_points, {len(joint_names)}): a row per waypoint, "
+            f"a column per joint ({', '.join(joint_names)})"
+        )
+    return points
+
+
 def check_domain(delta: np.ndarray, limits: SegmentLimits, names: tuple[str, ...]) -> None:
     """Steps and limits outside the ranges where no step of the arithmetic can overflow are user errors, never NaN."""
     big = ~(np.abs(delta) <= MAX_STEP)
@@ -192,7 +230,8 @@ def plan(
     waypoint gives a trajectory with no segments.
     """
     check_method(method)
-    waypoints = np.asarray(waypoints, float)
+    waypoints = check_waypoints(waypoints, joint_names)
+    limits = limits.per_segment(len(waypoints) - 1, len(joint_names))
     planning = limits.smallest() if method == "reference" else limits
     with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
         delta = np.diff(waypoints, axis=0)
@@ -255,8 +294,7 @@ def plan_many(
         raise ValueError("every path needs at least one waypoint")
     with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
         delta = np.delete(np.diff(np.concatenate(points), axis=0), np.cumsum(sizes)[:-1] - 1, axis=0)
-    quantities = ("velocity", "acceleration", "jerk")
-    planning = SegmentLimits(*(np.concatenate([getattr(lim, q) for lim in limits]) for q in quantities))
+    planning = stacked_limits(limits, sizes - 1, len(names))
     planning = planning.smallest() if method == "reference" else planning
     ends = np.cumsum(sizes - 1)
     rows = tuple(slice(end - n + 1, end) for n, end in zip(sizes.tolist(), ends.tolist()))
@@ -274,6 +312,24 @@ def plan_many(
     starts = ends[:-1]
     shifted[starts[starts < shifted.size]] = 0.0
     return TrajectoryBatch(names, method, points, rows, segments, shifted[: delta.shape[0]])
+
+
+def stacked_limits(limits: Sequence[SegmentLimits], segments: np.ndarray, n_joints: int) -> SegmentLimits:
+    """Every path's limits one after the other, (sum of segments, n_joints); per-joint vectors are broadcast
+    (only when the plain stack does not fit: a path then costs no shape check), a wrong shape names its path."""
+    try:
+        stacked = SegmentLimits(*(np.concatenate([getattr(lim, q) for lim in limits]) for q in QUANTITIES))
+        if all(np.shape(x) == (segments.sum(), n_joints) for x in stacked.quantities()):
+            return stacked
+    except ValueError:  # a per-joint vector among full arrays
+        pass
+    broadcast = []
+    for i, (lim, n) in enumerate(zip(limits, segments.tolist())):
+        try:
+            broadcast.append(lim.per_segment(n, n_joints))
+        except PtpError as exc:
+            raise PtpError(f"input {i + 1}: {exc}") from None
+    return SegmentLimits(*(np.concatenate([getattr(lim, q) for lim in broadcast]) for q in QUANTITIES))
 
 
 def check_method(method: str) -> None:

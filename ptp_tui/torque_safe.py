@@ -64,6 +64,7 @@ def torque_safe(
         raise PtpError(f"robot {robot.name}: --torque-safe needs a dynamic model (a URDF) and rated torques")
     if traj.method not in METHODS:
         raise PtpError(f"--torque-safe re-plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
+    limits = limits.per_segment(traj.n_segments, len(traj.joint_names))
     rated = np.array([j.rated_torque for j in robot.joints])
     failing = torque_use(robot, traj, rated, (RATE, rate)) > 1.0 + TOLERANCE
     if not failing.any():

@@ -139,6 +139,7 @@ def verify(
     only where the robot has a dynamic model and rated torques.
     """
     n_seg = max(traj.n_segments, 1)
+    limits = limits.per_segment(traj.n_segments, len(traj.joint_names))
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
     t = check_times(traj, (RATE, rate), times=times)
     state = traj.evaluate(t)
