@@ -147,21 +147,22 @@ def test_verify_does_not_take_the_top_level_robot(project):
 # ---- a bad config file: one line naming the file and key, exit 2 -------------------------------------------
 
 
-@pytest.mark.parametrize(
-    "text,message",
-    [
-        ('rate = "abc"\n', "ptp.toml: rate must be a finite number of Hz, at least 0, got 'abc'"),
-        ("rate = -1\n", "ptp.toml: rate must be a finite number of Hz, at least 0, got -1"),
-        ('accel = "sideways"\n', "ptp.toml: accel must be one of paper, coupled, got 'sideways'"),
-        ('method = ["proposed", "fastest"]\n', "ptp.toml: method must be a method or a list of them"),
-        ("[plan]\ndegrees = 1\n", "ptp.toml: plan.degrees must be true or false, got 1"),
-        ("[batch]\nworkers = 0\n", "ptp.toml: batch.workers must be a whole number of processes, at least 1, got 0"),
-        ('colour = "red"\n', "ptp.toml: unknown key colour (known: accel, blend, config, degrees, method, out, rate,"),
-        ("[plan]\nworkers = 2\n", "ptp.toml: plan.workers: `ptp plan` has no option --workers"),
-        ("[plot]\nrate = 2\n", "ptp.toml: unknown table(s) [plot] (known: plan, batch, tui, verify)"),
-        ('robot = "paper6\n', "ptp.toml: not valid TOML: "),
-    ],
-)
+BAD_CONFIGS = {  # name: (file, message); the catalogued ones are rows of the README's "Bad input"
+    "text rate": ('rate = "abc"\n', "ptp.toml: rate must be a finite number of Hz, at least 0, got 'abc'"),
+    "negative rate": ("rate = -1\n", "ptp.toml: rate must be a finite number of Hz, at least 0, got -1"),
+    "unknown accel": ('accel = "sideways"\n', "ptp.toml: accel must be one of paper, coupled, got 'sideways'"),
+    "unknown method": ('method = ["proposed", "fastest"]\n', "ptp.toml: method must be a method or a list of them"),
+    "number switch": ("[plan]\ndegrees = 1\n", "ptp.toml: plan.degrees must be true or false, got 1"),
+    "no workers": ("[batch]\nworkers = 0\n", "ptp.toml: batch.workers must be a whole number of processes, at least 1, got 0"),
+    "unknown key": ('colour = "red"\n', "ptp.toml: unknown key colour (known: accel, blend, config, "),
+    "key of another command": ("[plan]\nworkers = 2\n", "ptp.toml: plan.workers: `ptp plan` has no option --workers"),
+    "unknown table": ("[plot]\nrate = 2\n", "ptp.toml: unknown table(s) [plot] (known: plan, batch, tui, verify)"),
+    "malformed": ('robot = "paper6\n', "ptp.toml: not valid TOML: "),
+}
+CATALOGUED = ("negative rate", "unknown key", "key of another command", "unknown table", "malformed")
+
+
+@pytest.mark.parametrize("text,message", BAD_CONFIGS.values(), ids=list(BAD_CONFIGS))
 def test_a_bad_config_file_is_one_line(project, text, message):
     write(project / "ptp.toml", text)
     result = runner.invoke(app, ["plan", str(TABLE6), "-r", "paper6"])
@@ -169,11 +170,25 @@ def test_a_bad_config_file_is_one_line(project, text, message):
     assert len(result.output.splitlines()) == 1
 
 
+def test_the_catalogued_messages_are_the_readmes():
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("## Bad input: what you see"):]
+    section = section[: section.find("\n## ", 1)]
+    messages = [BAD_CONFIGS[name][1] for name in CATALOGUED] + [VERIFY_YES, MISSING_CONFIG]
+    assert not [m for m in messages if m not in section]
+
+
+VERIFY_YES = "ptp.toml: plan.verify must be true or false, got 'yes'"
+MISSING_CONFIG = "PTP_CONFIG=nope.toml: no such config file"
+
+
 def test_a_bad_config_file_as_a_subprocess(tmp_path):
     write(tmp_path / "ptp.toml", "[plan]\nverify = \"yes\"\n")
     proc = ptp("plan", TABLE6, "-r", "paper6", cwd=tmp_path, env={"PATH": os.environ["PATH"]})
     assert proc.returncode == 2 and proc.stdout == "" and not (tmp_path / "out").exists()
-    assert proc.stderr == "error: ptp.toml: plan.verify must be true or false, got 'yes'\n"
+    assert proc.stderr == f"error: {VERIFY_YES}\n"
+    proc = ptp("robots", cwd=tmp_path, env={"PATH": os.environ["PATH"], "PTP_CONFIG": "nope.toml"})
+    assert proc.returncode == 2 and proc.stderr == f"error: {MISSING_CONFIG}\n"
 
 
 def test_under_crons_bare_environment(tmp_path):
