@@ -44,6 +44,8 @@ class PtpGroup(TyperGroup):
 app = typer.Typer(
     cls=PtpGroup,
     help="Jerk-limited point-to-point trajectories for industrial robots, under joint limits.",
+    epilog="Defaults for the planning flags may come from ptp.toml: the file $PTP_CONFIG names, else ./ptp.toml, "
+    "else $XDG_CONFIG_HOME/ptp/ptp.toml or ~/.config/ptp/ptp.toml (the first found). Flags override it.",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts are plain: "[default: ...]" must print as written
@@ -96,24 +98,29 @@ def main_options(
         bool, typer.Option("--version", "-V", callback=print_version, is_eager=True, help="Print the version and exit.")
     ] = False,
 ) -> None:
-    """Plan, check and browse jerk-limited robot trajectories.
-
-    Defaults for the planning flags may come from a ptp.toml file: $PTP_CONFIG, ./ptp.toml, then
-    $XDG_CONFIG_HOME/ptp/ptp.toml or ~/.config/ptp/ptp.toml (the first found); flags override it."""
+    """The global options; loads the config file's defaults (ptp_tui/config.py) for the command that runs."""
     from ptp_tui.config import default_map
 
     state["debug"] = state["debug"] or debug
-    options = {name: {p.name for p in c.params if p.param_type_name == "option"} for name, c in ctx.command.commands.items()}
+    commands = ctx.command.commands.items()
+    options = {name: {p.name for p in c.params if p.param_type_name == "option"} for name, c in commands}
     ctx.default_map = guarded(2, lambda: default_map(options))
 
 
 def choices(values: tuple[str, ...]) -> dict[str, Any]:
     """typer.Option settings that show the allowed values in --help and complete them in the shell."""
-    return {"metavar": f"[{'|'.join(values)}]", "autocompletion": lambda incomplete: [v for v in values if v.startswith(incomplete)]}
+    def complete(incomplete: str) -> list[str]:  # typer passes the partial word by this parameter name
+        return [v for v in values if v.startswith(incomplete)]
+
+    return {"metavar": f"[{'|'.join(values)}]", "autocompletion": complete}
 
 
-RobotArg = Annotated[str, typer.Option("--robot", "-r", metavar="ROBOT", help="Bundled robot name (see `ptp robots`) or a robot folder.")]
-ConfigOpt = Annotated[str | None, typer.Option("--config", "-c", metavar="NAME", help="Configuration of a tabulated robot (e.g. A, B, C).")]
+RobotArg = Annotated[
+    str, typer.Option("--robot", "-r", metavar="ROBOT", help="Bundled robot name (see `ptp robots`) or a robot folder.")
+]
+ConfigOpt = Annotated[
+    str | None, typer.Option("--config", "-c", metavar="NAME", help="Configuration of a tabulated robot (e.g. A, B, C).")
+]
 MethodOpt = Annotated[
     list[str] | None,
     typer.Option(
@@ -123,7 +130,9 @@ MethodOpt = Annotated[
 BlendOpt = Annotated[
     str,
     typer.Option(
-        "--blend", help="Continuous method: pass waypoints exactly (through) or round corners (zone).", **choices(BLEND_NAMES)
+        "--blend",
+        help="Continuous method: pass waypoints exactly (through) or round corners (zone).",
+        **choices(BLEND_NAMES),
     ),
 ]
 ToleranceOpt = Annotated[
@@ -136,9 +145,16 @@ ToleranceOpt = Annotated[
     ),
 ]
 AccelOpt = Annotated[
-    str, typer.Option("--accel", help="Acceleration limits of dynamic robots: per joint, as in the paper, or from the whole torque vector.", **choices(ACCEL_NAMES))
+    str,
+    typer.Option(
+        "--accel",
+        help="Acceleration limits of dynamic robots: per joint, as in the paper, or from the whole torque vector.",
+        **choices(ACCEL_NAMES),
+    ),
 ]
-RateOpt = Annotated[float, typer.Option("--rate", metavar="HZ", help="Sample rate of samples.parquet in Hz (0: no samples).")]
+RateOpt = Annotated[
+    float, typer.Option("--rate", metavar="HZ", help="Sample rate of samples.parquet in Hz (0: no samples).")
+]
 
 
 def check_rate(rate: float) -> float:

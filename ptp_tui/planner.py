@@ -41,8 +41,9 @@ class SegmentLimits:
     def per_segment(self, n_segments: int, n_joints: int) -> SegmentLimits:
         """These limits as (n_segments, n_joints) arrays; a shape that does not fit is a PtpError naming it."""
         shape = (n_segments, n_joints)
-        if getattr(self.velocity, "shape", 0) == getattr(self.acceleration, "shape", 0) == getattr(self.jerk, "shape", 0) == shape:
-            return self  # already per segment: no copy (plan_many meets this once per path)
+        v, a, j = (getattr(x, "shape", None) for x in self.quantities())
+        if v == a == j == shape:
+            return self  # already per segment: no copy
         return SegmentLimits(*(_per_segment(q, x, shape) for q, x in zip(QUANTITIES, self.quantities())))
 
     def smallest(self) -> SegmentLimits:
