@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -120,7 +121,7 @@ def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None)
     Tables 2 to 5. Tabulated robots: their named configurations (no q to evaluate at).
     """
     from ptp_tui.errors import PtpError
-    from ptp_tui.limits import configuration_limits
+    from ptp_tui.limits import cannot_hold, configuration_limits
 
     head = {"robot": robot.name, "torque_margin": robot.torque_margin, "accel_time": robot.accel_time}
     if not robot.has_dynamics:
@@ -150,8 +151,15 @@ def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None)
         out.append({"name": name, "q": c.q.tolist(), "joints": [
             {"name": j.name, "prismatic": j.prismatic, "inertia": float(c.inertia[i]), "gravity_torque": float(c.gravity[i]),
              "rated_torque": float(c.rated[i]), "margin_torque": float(c.margin[i]),
-             "max_velocity": float(c.velocity[i]), "max_acceleration": float(c.acceleration[i]),
-             "max_acceleration_alone": float(c.alone[i]), "max_jerk": float(c.jerk[i])}
+             "max_velocity": float(c.velocity[i]), "max_acceleration": _number(c.acceleration[i]),
+             "max_acceleration_alone": _number(c.alone[i]), "max_jerk": _number(c.jerk[i]),
+             "holds": bool(c.holds[i]), "from_urdf": list(j.from_urdf),
+             "problem": None if c.holds[i] else cannot_hold(robot, i, c.q, c.gravity[i])}
             for i, j in enumerate(robot.joints)
         ]})
     return {**head, "kind": "dynamic", "configurations": out}
+
+
+def _number(x: float) -> float | None:
+    """A float for JSON, None where it is NaN (a limit that does not exist)."""
+    return None if math.isnan(x) else float(x)

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Callable, Iterator, NoReturn
 import typer
 
 from ptp_tui.errors import PtpError
+from ptp_tui.robot_cli import robot_app
 
 app = typer.Typer(
     help="Jerk-limited point-to-point trajectories for industrial robots, under joint limits.",
@@ -24,6 +25,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts are plain: "[default: ...]" must print as written
 )
+app.add_typer(robot_app, name="robot")
 state = {"debug": False}
 
 
@@ -279,17 +281,19 @@ def verify_command(
 
 
 @app.command()
-def robots() -> None:
-    """List the bundled robots."""
-    from ptp_tui.robot import list_robots, load_robot
+def robots(as_json: Annotated[bool, typer.Option("--json", help="Print the robots as JSON on stdout.")] = False) -> None:
+    """List every robot found: ./robots, the folders of $PTP_ROBOTS, then the bundled ones (first name wins)."""
+    from ptp_tui.robot_cli import robot_rows
 
-    for folder in list_robots():
-        try:
-            bot = load_robot(folder)
-            kind = "dynamic" if bot.has_dynamics else f"tabulated ({', '.join(bot.configs)})"
-            typer.echo(f"{bot.name:<10} {bot.n_joints} joints  {kind:<22} {bot.description}")
-        except PtpError as exc:
-            typer.echo(f"{folder.name:<10} unusable: {exc}")
+    rows = robot_rows()
+    if as_json:
+        typer.echo(json.dumps(rows, indent=2))
+        return
+    w = max([5, *(len(r["name"]) for r in rows)])
+    for r in rows:
+        about = f"unusable: {r['error']}" if r["error"] else f"{r['joints']} joints  {r['kind']:<22} {r['description']}"
+        hidden = " (hidden by an earlier robot of this name)" if r["shadowed"] else ""
+        typer.echo(f"{r['name']:<{w}} {r['origin']:<10} {about}  [{r['folder']}]{hidden}")
 
 
 @app.command()

@@ -55,6 +55,7 @@ class ConfigurationLimits:
     acceleration: np.ndarray  # eq. 17, paper mode
     alone: np.ndarray  # coupled mode for this joint moving alone, either way: every joint's torque within T
     jerk: np.ndarray  # acceleration / accel_time
+    holds: np.ndarray  # whether the joint can hold itself against gravity here (NaN accelerations where not)
 
 
 def tabulated_limits(robot: Robot, config: str | None, n_segments: int) -> SegmentLimits:
@@ -102,12 +103,8 @@ def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLi
 
 
 def velocity_limits(robot: Robot) -> np.ndarray:
-    """IV.A: min(motor rated speed / gear ratio, gearbox max output speed), in rad/s (m/s if prismatic)."""
-    out = []
-    for j in robot.joints:
-        per_minute = min(j.motor_rated_speed / j.gear_ratio, j.gearbox_max_output_speed)
-        out.append(per_minute / 60.0 * (1.0 if j.prismatic else 2.0 * math.pi))
-    return np.array(out)
+    """IV.A: min(motor rated speed / gear ratio, gearbox max output speed, the vendor's max speed), rad/s (m/s)."""
+    return np.array([min(j.speed_limits().values()) for j in robot.joints])
 
 
 def usable_torque(robot: Robot) -> np.ndarray:
@@ -142,13 +139,24 @@ def paper_acceleration(robot: Robot, q: np.ndarray, gravity: np.ndarray, inertia
     short = np.abs(gravity) >= usable
     if short.any():
         k, i = np.argwhere(short)[0]
-        j = robot.joints[i]
-        raise PtpError(
-            f"robot {robot.name}: joint {j.name} cannot hold itself against gravity at {describe(robot, q[k])}: "
-            f"gravity needs {abs(gravity[k, i]):.4g} {torque_unit(j.prismatic)}, rated {j.rated_torque:.4g} minus "
-            f"the {robot.torque_margin:.0%} margin leaves {usable[i]:.4g}; move the waypoint, lower "
-            "torque_margin or fit a stronger drive"
-        )
+        raise PtpError(f"robot {robot.name}: {cannot_hold(robot, i, q[k], gravity[k, i])}")
+    return free_acceleration(robot, q, gravity, inertia)
+
+
+def cannot_hold(robot: Robot, i: int, q: np.ndarray, gravity: float) -> str:
+    """Why joint i cannot hold itself against gravity at q, and what to do about it."""
+    j = robot.joints[i]
+    return (
+        f"joint {j.name} cannot hold itself against gravity at {describe(robot, q)}: "
+        f"gravity needs {abs(gravity):.4g} {torque_unit(j.prismatic)}, rated {j.rated_torque:.4g} minus "
+        f"the {robot.torque_margin:.0%} margin leaves {usable_torque(robot)[i]:.4g}; move the waypoint, lower "
+        "torque_margin or fit a stronger drive"
+    )
+
+
+def free_acceleration(robot: Robot, q: np.ndarray, gravity: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+    """(T_i - |g_i(q)|) / B_ii(q) for rows q (k, n), negative where the joint cannot hold itself."""
+    usable = usable_torque(robot)
     diagonal = np.diagonal(inertia, axis1=1, axis2=2)
     if (diagonal <= 0).any():
         k, i = np.argwhere(diagonal <= 0)[0]
@@ -172,10 +180,12 @@ def configuration_limits(robot: Robot, q: np.ndarray) -> ConfigurationLimits:
     q = np.asarray(q, float)
     gravity = gravity_torque(robot, q)
     inertia = inertia_matrix(robot, q)
-    acceleration = paper_acceleration(robot, q[None], gravity[None], inertia[None])[0]
     usable = usable_torque(robot)
+    holds = np.abs(gravity) < usable
+    acceleration = np.where(holds, free_acceleration(robot, q[None], gravity[None], inertia[None])[0], np.nan)
     columns = inertia.T  # row i: the torques per unit acceleration of joint i alone
     alone = np.minimum(coupled_acceleration(usable, gravity, columns), coupled_acceleration(usable, gravity, -columns))
+    alone = np.where(holds.all(), alone, np.nan)  # with one joint sagging, no joint can move within its torque
     rated = np.array([j.rated_torque for j in robot.joints])
     return ConfigurationLimits(
         q=q,
@@ -187,6 +197,7 @@ def configuration_limits(robot: Robot, q: np.ndarray) -> ConfigurationLimits:
         acceleration=acceleration,
         alone=alone,
         jerk=acceleration / robot.accel_time,
+        holds=holds,
     )
 
 

@@ -92,6 +92,9 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+URDF_KEYS = {"rated_torque": "rated torque = effort", "max_speed": "max speed = velocity"}
+
+
 def format_limits(summary: dict[str, Any]) -> str:
     """`ptp limits`: a table per configuration of every joint's limit quantities (the paper's Tables 2 to 5)."""
     lines = [
@@ -125,7 +128,12 @@ def format_limits(summary: dict[str, Any]) -> str:
                 f"{_fixed(j['rated_torque'], 10, 3)} {_fixed(j['margin_torque'], 11, 3)} "
                 f"{_fixed(j['max_velocity'], 8, 4)} {_fixed(j['max_acceleration'], 10, 4)} "
                 f"{_fixed(j['max_acceleration_alone'], 10, 4)} {_fixed(j['max_jerk'], 11, 3)}"
+                + ("" if j["holds"] else "  ! cannot hold itself")
             )
+        lines += [f"! {j['problem']}" for j in joints if not j["holds"]]
+        from_urdf = [f"{j['name']} {', '.join(URDF_KEYS[k] for k in j['from_urdf'])}" for j in joints if j["from_urdf"]]
+        if from_urdf:
+            lines.append(f"from the URDF's <limit> (the sheet gives none): {'; '.join(from_urdf)}")
         prismatic = [j["name"] for j in joints if j["prismatic"]]
         if prismatic:
             lines.append(f"prismatic ({', '.join(prismatic)}): q in m, then kg, N, m/s, m/s2, m/s3")
@@ -139,6 +147,8 @@ def format_limits(summary: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _fixed(x: float, width: int, digits: int) -> str:
-    """x right-aligned with `digits` decimals, without a minus sign on a value that rounds to zero."""
+def _fixed(x: float | None, width: int, digits: int) -> str:
+    """x right-aligned with `digits` decimals, without a minus sign on a value that rounds to zero ("-" if None)."""
+    if x is None:
+        return f"{'-':>{width}}"
     return f"{round(x, digits) + 0.0:>{width}.{digits}f}"

@@ -9,7 +9,7 @@ which `limits.py` derives every limit (paper Section IV).
 from __future__ import annotations
 
 import math
-import os
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,19 +19,21 @@ import numpy as np
 
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import LIMIT_RANGE
+from ptp_tui.robot_path import SHEET, resolve
 
-SHEET = "robot.toml"
 ROBOT_KEYS = {
     "name", "description", "urdf", "torque_margin", "accel_time", "gravity", "home",
-    "payload", "joints", "configs", "default_config",
+    "payload", "joints", "configs", "default_config", "locked",
 }
 JOINT_KEYS = {
     "name", "rated_torque", "peak_torque", "motor_rated_speed", "gear_ratio",
-    "gearbox_max_output_speed", "motor_inertia", "viscous_friction", "coulomb_friction",
+    "gearbox_max_output_speed", "max_speed", "motor_inertia", "viscous_friction", "coulomb_friction",
     "position_min", "position_max",
 }
-DRIVE_KEYS = ("rated_torque", "motor_rated_speed", "gear_ratio", "gearbox_max_output_speed")
 CONFIG_KEYS = ("velocity", "acceleration", "jerk")
+# max_speed as vendors publish it: a number in rad/s (m/s for prismatic joints), or text with a unit
+SPEED_UNITS = {"rad/s": 1.0, "deg/s": math.pi / 180.0, "rpm": math.pi / 30.0, "m/s": 1.0, "mm/s": 1e-3}
+LINEAR_UNITS = {"m/s", "mm/s"}
 
 
 @dataclass(frozen=True)
@@ -47,9 +49,33 @@ class Joint:
     motor_inertia: float = 0.0  # kg m^2 at the motor
     viscous_friction: float = 0.0  # N m s/rad at the joint
     coulomb_friction: float = 0.0  # N m at the joint
+    max_speed: float | None = None  # rad/s (m/s), the vendor's maximum joint speed
+    max_speed_unit: str = ""  # the unit max_speed was written in ("" for a bare number in rad/s or m/s)
     position_min: float = -math.inf  # rad (or m for prismatic joints)
     position_max: float = math.inf
     prismatic: bool = False  # set from the URDF; then gear_ratio is motor turns per m and gearbox speed m/min
+    continuous: bool = False  # set from the URDF: a revolute joint without position limits of its own
+    from_urdf: tuple[str, ...] = ()  # keys the sheet leaves out, taken from the URDF's <limit effort velocity>
+
+    def speed_limits(self) -> dict[str, float]:
+        """The joint's speed limits in rad/s (m/s if prismatic), by the sheet keys they follow from."""
+        turn = 1.0 if self.prismatic else 2.0 * math.pi
+        out = {}
+        if self.motor_rated_speed is not None and self.gear_ratio is not None:
+            out["motor_rated_speed / gear_ratio"] = self.motor_rated_speed / self.gear_ratio / 60.0 * turn
+        if self.gearbox_max_output_speed is not None:
+            out["gearbox_max_output_speed"] = self.gearbox_max_output_speed / 60.0 * turn
+        if self.max_speed is not None:
+            out["max_speed"] = self.max_speed
+        return out
+
+
+@dataclass(frozen=True)
+class LockedJoint:
+    """A URDF joint the planner holds still at one position (a gripper's fingers, a tool changer)."""
+
+    name: str
+    position: float  # rad (m for prismatic joints)
 
 
 @dataclass(frozen=True)
@@ -85,6 +111,8 @@ class Robot:
     configs: dict[str, TabulatedLimits] = field(default_factory=dict)
     default_config: str | None = None
     payload: Payload | None = None
+    locked: tuple[LockedJoint, ...] = ()
+    urdf: Path | None = None  # the URDF file of a dynamic robot
     model: Any = None  # pinocchio.Model for dynamic robots, None for tabulated ones
 
     @property
@@ -116,30 +144,6 @@ class Robot:
             known = ", ".join(self.configs) or "none"
             raise PtpError(f"robot {self.name}: no configuration {name!r} (known: {known})")
         return self.configs[name]
-
-
-def bundled_robots_dir() -> Path:
-    """The folder of bundled robots: $PTP_ROBOTS, else `robots/` beside the package."""
-    env = os.environ.get("PTP_ROBOTS")
-    return Path(env) if env else Path(__file__).resolve().parent.parent / "robots"
-
-
-def list_robots() -> list[Path]:
-    """Bundled robot folders (those holding a drive sheet), by name."""
-    root = bundled_robots_dir()
-    return sorted(p for p in root.iterdir() if (p / SHEET).is_file()) if root.is_dir() else []
-
-
-def resolve(robot: str | Path) -> Path:
-    """A robot folder from a path, a folder name under ./robots, or a bundled robot's name (in that order)."""
-    path = Path(robot)
-    for folder in (path, Path("robots") / path, bundled_robots_dir() / path):
-        if (folder / SHEET).is_file():
-            return folder
-    if path.is_dir():
-        raise PtpError(f"{path}: not a robot folder (no {SHEET} in it)")
-    names = ", ".join(p.name for p in list_robots()) or "none"
-    raise PtpError(f"robot {robot!r}: no such folder, and no bundled robot of that name (bundled: {names})")
 
 
 def load_robot(robot: str | Path) -> Robot:
@@ -174,6 +178,7 @@ def _build(folder: Path, where: Path, sheet: dict) -> Robot:
     if configs and (not isinstance(default, str) or default not in configs):
         raise PtpError(f"{where}: default_config {default!r} is not one of the configs ({', '.join(configs)})")
     payload = _payload(where, sheet["payload"]) if "payload" in sheet else None
+    locked = tuple(_locked(where, i, raw) for i, raw in enumerate(_list(where, sheet, "locked")))
     robot = Robot(
         name=str(sheet.get("name", folder.name)),
         folder=folder,
@@ -186,15 +191,14 @@ def _build(folder: Path, where: Path, sheet: dict) -> Robot:
         configs=configs,
         default_config=default,
         payload=payload,
+        locked=locked,
     )
     if "urdf" not in sheet:
         if not configs:
             raise PtpError(f"{where}: a robot needs either a urdf or tabulated [configs.NAME] limits")
         return robot
     for j in joints:
-        for key in DRIVE_KEYS:
-            if getattr(j, key) is None:
-                raise PtpError(f"{where}: joint {j.name}: {key} is missing (needed to derive its limits)")
+        _check_drive(where, j)
     from ptp_tui.urdf import attach_model
 
     return attach_model(robot, folder / str(sheet["urdf"]), where)
@@ -216,12 +220,51 @@ def _joint(where: Path, index: int, raw: Any) -> Joint:
     for key in ("position_min", "position_max"):
         if key in raw:
             values[key] = _number(where, label + key, raw[key])
+    if "max_speed" in raw:
+        values["max_speed"], values["max_speed_unit"] = _speed(where, label + "max_speed", raw["max_speed"])
     joint = Joint(**values)
     if joint.position_min >= joint.position_max:
         raise PtpError(f"{where}: {label}position_min must be below position_max")
     if joint.peak_torque is not None and joint.rated_torque is not None and joint.peak_torque < joint.rated_torque:
         raise PtpError(f"{where}: {label}peak_torque {joint.peak_torque} is below rated_torque {joint.rated_torque}")
     return joint
+
+
+def _speed(where: Path, what: str, value: Any) -> tuple[float, str]:
+    """max_speed in SI units, from a bare number (rad/s, m/s) or text such as "180 deg/s"."""
+    if not isinstance(value, str):
+        return _number(where, what, value, positive=True), ""
+    match = re.fullmatch(r"\s*(\S+)\s*(\S+)\s*", value)
+    units = ", ".join(SPEED_UNITS)
+    if not match or match[2] not in SPEED_UNITS:
+        raise PtpError(f"{where}: {what} {value!r}: give a number and a unit ({units}), e.g. \"180 deg/s\"")
+    try:
+        number = float(match[1])
+    except ValueError:
+        raise PtpError(f"{where}: {what} {value!r}: {match[1]!r} is not a number") from None
+    return _number(where, what, number, positive=True) * SPEED_UNITS[match[2]], match[2]
+
+
+def _check_drive(where: Path, joint: Joint) -> None:
+    """The drive figures of a joint of a dynamic robot fit together (torque and speed may come from the URDF)."""
+    label = f"{where}: joint {joint.name}: "
+    if joint.motor_rated_speed is not None and joint.gear_ratio is None:
+        raise PtpError(f"{label}gear_ratio is missing (needed to derive its limits); motor_rated_speed is in motor rpm")
+    if joint.motor_inertia > 0 and joint.gear_ratio is None:
+        raise PtpError(f"{label}gear_ratio is missing (needed to reflect motor_inertia to the joint)")
+    if joint.motor_inertia > 0 and not math.isfinite(joint.motor_inertia * joint.gear_ratio * joint.gear_ratio):
+        raise PtpError(
+            f"{label}motor_inertia {joint.motor_inertia:g} kg m^2 times gear_ratio {joint.gear_ratio:g} squared "
+            "overflows; check both (motor_inertia is at the motor, in kg m^2)"
+        )
+
+
+def _locked(where: Path, index: int, raw: Any) -> LockedJoint:
+    if not isinstance(raw, dict) or "name" not in raw or "position" not in raw:
+        raise PtpError(f"{where}: locked[{index}] needs a name and a position ([[locked]] name = ..., position = ...)")
+    name = str(raw["name"])
+    _no_unknown(where, f"locked joint {name}", raw, {"name", "position"})
+    return LockedJoint(name, _number(where, f"locked joint {name}: position", raw["position"]))
 
 
 def _config(where: Path, name: str, raw: Any, n: int) -> TabulatedLimits:
@@ -248,11 +291,31 @@ def _payload(where: Path, raw: Any) -> Payload:
     if not isinstance(raw, dict):
         raise PtpError(f"{where}: payload must be a table with mass, com, inertia")
     _no_unknown(where, "payload", raw, {"mass", "com", "inertia"})
-    return Payload(
+    payload = Payload(
         mass=_number(where, "payload.mass", raw.get("mass", 0.0), low=0.0),
         com=_vector(where, "payload.com", raw.get("com", [0.0, 0.0, 0.0]), 3),
         inertia=_vector(where, "payload.inertia", raw.get("inertia", [0.0] * 6), 6),
     )
+    problem = inertia_problem(payload.inertia)
+    if problem:
+        raise PtpError(f"{where}: payload.inertia (ixx, iyy, izz, ixy, ixz, iyz) {problem}")
+    return payload
+
+
+def inertia_problem(values: np.ndarray) -> str | None:
+    """Why six inertia components (ixx, iyy, izz, ixy, ixz, iyz) are no rigid body's, or None if they are."""
+    if not np.isfinite(values).all():
+        return "has a component that is not a finite number"
+    ixx, iyy, izz, ixy, ixz, iyz = values
+    tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    scale = np.abs(tensor).max()
+    if scale == 0:
+        return None  # a point mass (or none)
+    with np.errstate(over="ignore", invalid="ignore"):
+        eigen = np.linalg.eigvalsh(tensor / scale) * scale
+    if not np.isfinite(eigen).all() or eigen.min() < -1e-9 * scale:
+        return f"is not positive semi-definite (principal moments {', '.join(f'{e:.4g}' for e in eigen)})"
+    return None
 
 
 def _no_unknown(where: Path, what: str, raw: dict, known: set[str]) -> None:

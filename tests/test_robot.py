@@ -62,8 +62,8 @@ def test_broken_folder_gives_one_clear_error(folder):
         ),
         ({"rated_torque = 20.0               # made up": "rated_torque = -1"}, "joint elbow: rated_torque must be positive"),
         (
-            {"gearbox_max_output_speed = 25.0   # made up\n": ""},
-            "joint shoulder: gearbox_max_output_speed is missing (needed to derive its limits)",
+            {"gear_ratio = 100.0                # made up\n": ""},
+            "joint shoulder: gear_ratio is missing (needed to derive its limits)",
         ),
         ({'urdf = "planar2.urdf"': 'urdf = "other.urdf"'}, "other.urdf: no such URDF file"),
     ],

@@ -92,10 +92,15 @@ def urdf_error(tmp_path, urdf: str) -> str:
     return str(info.value)
 
 
-def test_continuous_joint_is_refused(tmp_path):
+def test_continuous_joint_is_revolute_within_the_sheets_limits_or_none(tmp_path, planar2):
     urdf = (ROBOTS / "planar2" / "planar2.urdf").read_text().replace('name="elbow" type="revolute"', 'name="elbow" type="continuous"')
-    message = urdf_error(tmp_path, urdf)
-    assert "planar2.urdf" in message and "joint elbow is continuous" in message
+    loaded = load_robot(variant(tmp_path, "planar2", {}, urdf=urdf))
+    assert [j.continuous for j in loaded.joints] == [False, True] and loaded.model.nq == 2
+    low, high = loaded.position_limits
+    np.testing.assert_array_equal(low, [-3.0, -math.inf])  # the URDF's 2.5 no longer applies; no sheet minimum
+    np.testing.assert_array_equal(high, [3.0, 2.0])  # the sheet's position_max
+    q = np.array([0.3, 7.0])  # beyond a turn
+    assert gravity_torque(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q), rel=1e-12)
 
 
 def test_malformed_xml_names_the_file_and_line(tmp_path):
