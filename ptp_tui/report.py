@@ -92,7 +92,7 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-URDF_KEYS = {"rated_torque": "rated torque = effort", "max_speed": "max speed = velocity"}
+URDF_KEYS = {"rated_torque": "rated = the URDF's <limit effort>", "max_speed": "v = the URDF's <limit velocity>"}
 
 
 def format_limits(summary: dict[str, Any]) -> str:
@@ -131,9 +131,10 @@ def format_limits(summary: dict[str, Any]) -> str:
                 + ("" if j["holds"] else "  ! cannot hold itself")
             )
         lines += [f"! {j['problem']}" for j in joints if not j["holds"]]
-        from_urdf = [f"{j['name']} {', '.join(URDF_KEYS[k] for k in j['from_urdf'])}" for j in joints if j["from_urdf"]]
-        if from_urdf:
-            lines.append(f"from the URDF's <limit> (the sheet gives none): {'; '.join(from_urdf)}")
+        for key, label in URDF_KEYS.items():
+            taken = [j["name"] for j in joints if key in j["from_urdf"]]
+            if taken:
+                lines.append(f"{label} (the sheet gives none): {', '.join(taken)}")
         prismatic = [j["name"] for j in joints if j["prismatic"]]
         if prismatic:
             lines.append(f"prismatic ({', '.join(prismatic)}): q in m, then kg, N, m/s, m/s2, m/s3")

@@ -28,6 +28,7 @@ SAMPLE_SCHEMA = {
 RUN_COLUMNS = {
     "robot": pl.String, "robot_folder": pl.String, "config": pl.String, "accel": pl.String,
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
+    "urdf_limits": pl.String,  # the sheet's gaps filled from the URDF's <limit>, e.g. "elbow: rated_torque, max_speed"
 }
 # Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
 # start, duration, start velocity and acceleration, 7 phase durations and jerks per joint), and at the
@@ -99,7 +100,7 @@ def run_parameters(robot: Robot, config: str | None, accel: str) -> dict[str, An
         "robot": robot.name, "robot_folder": str(robot.folder.resolve()),
         "config": None if robot.has_dynamics else (config or robot.default_config),
         "accel": accel if robot.has_dynamics else None,
-        "torque_margin": robot.torque_margin, "accel_time": robot.accel_time,
+        "torque_margin": robot.torque_margin, "accel_time": robot.accel_time, "urdf_limits": robot.urdf_limits,
     }
 
 
@@ -323,7 +324,7 @@ RUNS_SCHEMA = {
     "plan_seconds": pl.Float64, "planned_at": pl.Datetime("us", "UTC"),
     "job": pl.String, "robot": pl.String, "config": pl.String, "accel": pl.String,
     "blend": pl.String, "tolerance": pl.String, "rate": pl.Float64, "verify": pl.Boolean, "degrees": pl.Boolean,
-    "torque_safe": pl.Boolean,
+    "torque_safe": pl.Boolean, "urdf_limits": pl.String,
 }
 
 

@@ -133,6 +133,12 @@ class Robot:
         return tuple(j.prismatic for j in self.joints)
 
     @property
+    def urdf_limits(self) -> str | None:
+        """The figures taken from the URDF's <limit> for want of the sheet's, as "joint: key, key; ..." (None: none)."""
+        taken = [f"{j.name}: {', '.join(j.from_urdf)}" for j in self.joints if j.from_urdf]
+        return "; ".join(taken) or None
+
+    @property
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits per joint (inf where none is known)."""
         return (np.array([j.position_min for j in self.joints]), np.array([j.position_max for j in self.joints]))
@@ -252,10 +258,12 @@ def _check_drive(where: Path, joint: Joint) -> None:
         raise PtpError(f"{label}gear_ratio is missing (needed to derive its limits); motor_rated_speed is in motor rpm")
     if joint.motor_inertia > 0 and joint.gear_ratio is None:
         raise PtpError(f"{label}gear_ratio is missing (needed to reflect motor_inertia to the joint)")
-    if joint.motor_inertia > 0 and not math.isfinite(joint.motor_inertia * joint.gear_ratio * joint.gear_ratio):
+    reflected = joint.motor_inertia * (joint.gear_ratio or 0.0) * (joint.gear_ratio or 0.0)
+    if not reflected <= LIMIT_RANGE[1]:
         raise PtpError(
             f"{label}motor_inertia {joint.motor_inertia:g} kg m^2 times gear_ratio {joint.gear_ratio:g} squared "
-            "overflows; check both (motor_inertia is at the motor, in kg m^2)"
+            f"reflects {reflected:.4g} to the joint, beyond {LIMIT_RANGE[1]:g}; check both (motor_inertia is at the "
+            "motor, in kg m^2)"
         )
 
 

@@ -38,7 +38,7 @@ def check_robot(robot: Robot) -> list[Finding]:
 def urdf_stand_ins(robot: Robot) -> list[Finding]:
     words = {"rated_torque": "rated_torque (the URDF's effort)", "max_speed": "max_speed (the URDF's velocity)"}
     return [
-        Finding("to fill", f"joint {j.name}: {', '.join(words[k] for k in j.from_urdf)} stands in for the datasheet")
+        Finding("to fill", f"joint {j.name}: {', '.join(words[k] for k in j.from_urdf)} stand(s) in for the datasheet")
         for j in robot.joints if j.from_urdf
     ]
 

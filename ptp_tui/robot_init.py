@@ -79,7 +79,7 @@ def sheet_text(name: str, urdf: Path, joints: list[UrdfJoint], locked: set[str])
 
 def joint_text(j: UrdfJoint) -> str:
     """One [[joints]] table: what the URDF gives as comments, the datasheet figures to fill in."""
-    torque, speed = ("N", "m/s") if j.kind == "prismatic" else ("N m", "rad/s")
+    torque, speed, text = ("N", "m/s", "mm/s") if j.kind == "prismatic" else ("N m", "rad/s", "deg/s")
     limits = "none" if j.kind == "continuous" else f"{j.lower:g} .. {j.upper:g}"
     effort = f"the URDF's effort {j.effort:g} {torque} [URDF]" if j.effort > 0 else "nothing: the URDF gives no effort"
     velocity = f"the URDF's velocity {j.velocity:g} {speed} [URDF]" if j.velocity > 0 else "nothing: the URDF gives none"
@@ -87,7 +87,7 @@ def joint_text(j: UrdfJoint) -> str:
         "[[joints]]\n"
         f'name = "{j.name}"  # {j.kind}, position limits {limits} [URDF]\n'
         f"# rated_torque = 0.0  # TO FILL: {torque} continuous at the joint; until then {effort}\n"
-        f"# max_speed = 0.0  # TO FILL: max joint speed, {speed} or \"... deg/s\"; until then {velocity}\n"
+        f"# max_speed = 0.0  # TO FILL: max joint speed, {speed} or \"... {text}\"; until then {velocity}\n"
         "# peak_torque, gear_ratio, motor_rated_speed, gearbox_max_output_speed, motor_inertia: TO FILL if published\n"
     )
 

@@ -244,8 +244,8 @@ def _position(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> tuple[np.ndar
     """Value, nearest bound and utilisation: 1 at a bound, above 1 beyond it (0 without bounds)."""
     finite = np.isfinite(low) & np.isfinite(high)
     with np.errstate(invalid="ignore"):
-        centre = np.where(finite, 0.5 * (low + high), 0.0)
-        half = np.where(finite, 0.5 * (high - low), 1.0)
+        centre = np.where(finite, 0.5 * low + 0.5 * high, 0.0)  # halves first: limits of +-1e308 do not overflow
+        half = np.where(finite, 0.5 * high - 0.5 * low, 1.0)
     upper = q >= centre
     bound = np.where(upper, high, low)
     outside = np.maximum(q - high, low - q)
