@@ -48,7 +48,7 @@ def check(
         typer.echo(f"  {f.level}: {f.text}")
     problems = sum(f.level == "problem" for f in findings)
     to_fill = len(findings) - problems
-    typer.echo(f"{problems} problem(s), {to_fill} figure(s) still from the URDF" if findings else "plausible: nothing to fix")
+    typer.echo(f"{problems} problem(s), {to_fill} joint(s) with figures still from the URDF" if findings else "plausible: nothing to fix")
     if problems:
         raise typer.Exit(1)
 
