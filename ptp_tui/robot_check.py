@@ -16,7 +16,7 @@ from ptp_tui.robot import Joint, Robot
 from ptp_tui.urdf import read_urdf, urdf_joints
 
 SAMPLES = 4096  # random configurations inside the position limits, plus home
-UNBOUNDED = np.pi  # range sampled for a revolute joint without limits (gravity repeats every turn)
+WINDOW_M = 2.0  # m: the most of a prismatic joint's range sampled (about its middle or its bounded end)
 TOLERANCE = 1e-9  # relative: a figure equal to its bound is not beyond it
 
 
@@ -93,11 +93,14 @@ def holding_problems(robot: Robot, samples: int = SAMPLES) -> list[Finding]:
 
 
 def sample_configurations(robot: Robot, samples: int) -> np.ndarray:
-    """Home (if any) and `samples` uniform configurations inside the position limits (seeded: the same every run)."""
+    """Home (if any) and `samples` uniform configurations inside the position limits (seeded: the same every run).
+
+    A revolute joint's range is cut to one turn (gravity repeats every turn), a prismatic one's to WINDOW_M."""
     low, high = robot.position_limits
-    low = np.where(np.isfinite(low), low, np.where(np.isfinite(high), high - 2 * UNBOUNDED, -UNBOUNDED))
-    high = np.where(np.isfinite(high), high, low + 2 * UNBOUNDED)
-    rows = np.random.default_rng(0).uniform(low, high, (samples, robot.n_joints))
+    window = np.where(robot.prismatic, WINDOW_M, 2 * np.pi)
+    start = np.maximum(low, np.minimum(high - window, -window / 2))
+    stop = np.minimum(high, start + window)
+    rows = np.random.default_rng(0).uniform(start, stop, (samples, robot.n_joints))
     return rows if robot.home is None else np.vstack([robot.home, rows])
 
 
