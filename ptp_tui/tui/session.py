@@ -20,10 +20,11 @@ from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
+from ptp_tui.robot_path import package_data
 from ptp_tui.verify import VerifyReport
 from ptp_tui.zone import Zone
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "jobs" / "table6.csv"  # the paper's Table 6
+EXAMPLE = package_data("jobs") / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"
 
 
