@@ -256,3 +256,16 @@ def test_ptp_robots_searches_ptp_robots_folders_before_the_bundled_ones(tmp_path
     assert limits.returncode == 0 and limits.stdout.startswith("ur5e:")
     missed = ptp("limits", "gen8", cwd=tmp_path, env=env)
     assert missed.returncode == 2 and missed.stderr.strip().endswith("did you mean gen7?")
+
+
+def test_a_joint_with_neither_a_sheet_nor_a_urdf_rating_is_named(tmp_path):
+    folder = init(tmp_path)
+    urdf = folder / "gen7.urdf"
+    urdf.write_text(urdf.read_text().replace('effort="120.0" velocity="3.0"', 'effort="0" velocity="0"'))
+    with pytest.raises(PtpError, match=r"joint elbow: rated_torque is missing, and .*gen7.urdf gives no <limit effort>"):
+        load_robot(folder)
+    add_to_joint(folder, "elbow", "rated_torque = 100.0")
+    with pytest.raises(PtpError, match=r"joint elbow: no speed: give max_speed .* gives no <limit velocity>"):
+        load_robot(folder)
+    add_to_joint(folder, "elbow", 'max_speed = "120 deg/s"')
+    assert load_robot(folder).joints[4].from_urdf == ()

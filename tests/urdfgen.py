@@ -64,3 +64,9 @@ def write_arm7(folder: Path, **options: bool) -> Path:
     path = folder / "gen7.urdf"
     path.write_text(arm7_urdf(**options), encoding="utf-8")
     return path
+
+
+if __name__ == "__main__":  # python tests/urdfgen.py FOLDER: the URDF of the README's "Your own robot"
+    import sys
+
+    print(write_arm7(Path(sys.argv[1])))
