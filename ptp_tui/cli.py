@@ -488,6 +488,12 @@ def tui(
 
     PtpApp(session).run()
 
+
+from ptp_tui.export_commands import export  # noqa: E402  (its module imports this one's helpers lazily)
+
+app.command()(export)
+
+
 def main() -> None:
     """Console entry point."""
     try:

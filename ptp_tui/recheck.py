@@ -67,7 +67,7 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
         run = frame.row(0, named=True)
         key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
         if key not in robots:
-            robots[key] = _robot(out_dir, robot, run)
+            robots[key] = recorded_robot(out_dir, robot, run)
         bot = robots[key]
         traj = trajectory_from_segments(frame)
         if traj.joint_names != bot.joint_names:
@@ -92,7 +92,7 @@ def _read(path: Path) -> pl.DataFrame:
         raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
 
 
-def _robot(out_dir: Path, given: str | None, run: dict) -> Robot:
+def recorded_robot(out_dir: Path, given: str | None, run: dict) -> Robot:
     """The robot a run was planned with: `given`, else its recorded folder or bundled name, with its recorded
     torque margin and time to reach constant acceleration (they set the limits)."""
     name = given or _recorded(run)

@@ -7,13 +7,13 @@ from it evaluates exactly like the one that was planned, at any rate.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import polars as pl
 
+from ptp_tui.atomic import replace_all
 from ptp_tui.continuous import ContinuousTrajectory, Motions
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, Trajectory
@@ -269,18 +269,7 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
 def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
     before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix."""
-    tmps = {Path(path): Path(path).with_name(f".{Path(path).name}.{os.getpid()}.tmp") for path in frames}
-    try:
-        for frame, tmp in zip(frames.values(), tmps.values()):
-            tmp.parent.mkdir(parents=True, exist_ok=True)
-            frame.write_parquet(tmp, metadata=metadata)
-            with open(tmp, "rb") as handle:
-                os.fsync(handle.fileno())
-        for path, tmp in tmps.items():
-            os.replace(tmp, path)
-    finally:
-        for tmp in tmps.values():
-            tmp.unlink(missing_ok=True)
+    replace_all({Path(path): (lambda tmp, f=frame: f.write_parquet(tmp, metadata=metadata)) for path, frame in frames.items()})
 
 
 def write_plan(

@@ -1,0 +1,70 @@
+"""The trajectories of a results folder (`ptp plan --out`, `ptp batch`, the TUI) and where their exports go."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import polars as pl
+
+from ptp_tui.continuous import ContinuousTrajectory
+from ptp_tui.errors import PtpError
+from ptp_tui.planner import Trajectory
+from ptp_tui.recheck import recorded_robot
+from ptp_tui.results import trajectory_from_segments
+from ptp_tui.robot import Robot
+
+
+@dataclass(frozen=True)
+class Written:
+    """One trajectory of a results folder, the robot it was planned for, and the name its exports take."""
+
+    name: str  # "<input>.<method>": the input's batch part or file stem, then the method
+    source: str
+    method: str
+    trajectory: Trajectory | ContinuousTrajectory
+    robot: Robot
+
+
+def read_written(out_dir: Path) -> list[Written]:
+    """Every (source, method) trajectory of every segments*.parquet in `out_dir`, with its recorded robot."""
+    if not out_dir.is_dir():
+        raise PtpError(f"{out_dir}: no such folder; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
+    files = sorted(out_dir.glob("segments*.parquet"))
+    if not files:
+        raise PtpError(f"{out_dir}: no segments*.parquet; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
+    robots: dict[tuple, Robot] = {}
+    written = [w for path in files for w in _read_part(out_dir, path, robots)]
+    names = [w.name for w in written]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise PtpError(f"{out_dir}: more than one trajectory would be exported as {', '.join(twice)}; export their folders apart")
+    return written
+
+
+def _read_part(out_dir: Path, path: Path, robots: dict[tuple, Robot]) -> list[Written]:
+    try:
+        segments = pl.read_parquet(path)
+    except (OSError, pl.exceptions.PolarsError) as exc:
+        raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
+    part = path.name[len("segments-"):-len(".parquet")]
+    found = []
+    for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
+        run = frame.row(0, named=True)
+        key = (run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
+        if key not in robots:
+            robots[key] = recorded_robot(out_dir, None, run)
+        traj = trajectory_from_segments(frame)
+        if traj.joint_names != robots[key].joint_names:
+            raise PtpError(f"{path}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
+                           f"robot {robots[key].name} has {', '.join(robots[key].joint_names)}")
+        name = f"{part or Path(str(source)).stem}.{method}"
+        found.append(Written(name, str(source), str(method), traj, robots[key]))
+    return found
+
+
+def check_targets(paths: list[Path], force: bool) -> None:
+    """Refuse to replace a file the user did not name: an existing export needs --force."""
+    for path in paths:
+        if path.is_dir() or (path.exists() and not force):
+            raise PtpError(f"{path}: exists; pass --force to replace it, or --out another folder")
