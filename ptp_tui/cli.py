@@ -489,9 +489,10 @@ def tui(
     PtpApp(session).run()
 
 
-from ptp_tui.export_commands import export  # noqa: E402  (its module imports this one's helpers lazily)
+from ptp_tui.export_commands import export, plot  # noqa: E402  (its module imports this one's helpers lazily)
 
 app.command()(export)
+app.command()(plot)
 
 
 def main() -> None:

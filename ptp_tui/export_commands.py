@@ -28,3 +28,26 @@ def export(
     plan = guarded(2, lambda: plan_export(out_dir, fmt, rate, degrees, out))
     for path in guarded(1, lambda: write_export(plan, fmt, rate, degrees, force)):
         typer.echo(f"wrote {path}")
+
+
+def plot(
+    out_dir: OutDirArg,
+    quantity: Annotated[
+        str, typer.Option("--quantity", "-q", help="position, velocity, acceleration, jerk or torque.")
+    ] = "velocity",
+    joint: Annotated[list[str] | None, typer.Option("--joint", "-j", help="Joint to draw; repeat for more. [default: all]")] = None,
+    inputs: Annotated[
+        list[str] | None, typer.Option("--input", "-i", help="Input (file stem, batch part or source) to plot; repeat for more.")
+    ] = None,
+    method: Annotated[list[str] | None, typer.Option("--method", "-m", help="Method to plot; repeat for more.")] = None,
+    degrees: Annotated[bool, typer.Option("--degrees", help="Angles in degrees (prismatic joints stay in m).")] = False,
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/plots]")] = None,
+    force: ForceOpt = False,
+) -> None:
+    """Plot one quantity of every written trajectory against time, limits dashed, waypoints marked (PNG and SVG)."""
+    from ptp_tui.cli import guarded
+    from ptp_tui.export.plot_files import plan_plots, write_plots
+
+    plan = guarded(2, lambda: plan_plots(out_dir, quantity, joint, inputs, method, out))
+    for path in guarded(1, lambda: write_plots(plan, quantity, degrees, force)):
+        typer.echo(f"wrote {path}")
