@@ -6,7 +6,7 @@ The names below load lazily, so that `ptp --help` and the CLI start fast.
 from importlib import import_module
 from typing import Any
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"  # as in pyproject.toml
 
 _EXPORTS = {
     "load_robot": "ptp_tui.robot",

@@ -51,7 +51,7 @@ def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, A
         active = _active_limits(traj, k) if moving else []
         rows.append(
             {
-                "segment": k,
+                "segment": k + 1,
                 "start_time": float(traj.start_times[k]),
                 "duration": float(traj.durations[k]),
                 "max_joint": names[traj.max_joint[k]] if moving else None,
@@ -88,7 +88,7 @@ def continuous_summary(traj: ContinuousTrajectory) -> list[dict[str, Any]]:
 
     return [
         {
-            "segment": k,
+            "segment": k + 1,
             "start_time": float(traj.start_times[k]),
             "duration": float(traj.durations[k]),
             "displacement": float(np.abs(traj.displacement[k]).max(initial=0.0)),

@@ -154,7 +154,7 @@ def plan(
     if out is not None:
         from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
+        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports, bot))
     summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:

@@ -451,7 +451,7 @@ def plan_and_write(
             "plan_seconds": seconds, "planned_at": datetime.now(timezone.utc),
         })
         trajs.append(traj)
-    frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs])} if job.rate > 0 else {}
+    frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs])} if job.rate > 0 else {}
     reports = verify_all(robot, trajs, job) if job.verify else []
     for row, report in zip(rows, reports):
         row["verified"] = report.ok

@@ -17,7 +17,7 @@ def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     segments = []
     for k in range(len(base["segments"])):
         times = [s["segments"][k]["duration"] for s in summaries]
-        segments.append({"segment": k, "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
+        segments.append({"segment": k + 1, "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
     totals = [s["total_time"] for s in summaries]
     return {"methods": methods, "segments": segments, "total": dict(zip(methods, totals)), "total_ratio": ratios(totals)}
 
@@ -35,7 +35,7 @@ def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
     for s in summary["segments"]:
         limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
         lines.append(
-            f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>9} "
+            f"{s['segment']:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>9} "
             f"{s['displacement']:>9.4f} {s['vsf_o']:>6.3f} {s['asf_o']:>6.3f} {s['jsf_o']:>6.3f} "
             f"{s['planned_velocity']:>8.3f} {s['planned_acceleration']:>9.3f} {s['planned_jerk']:>9.2f}  {limited}"
         )
@@ -62,12 +62,12 @@ def format_continuous(summary: dict[str, Any], where: str) -> str:
     for s in summary["segments"]:
         deviation = f"  {max(abs(x) for x in s['end_deviation'].values()):>11.6f}" if zone else ""
         lines.append(
-            f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['displacement']:>9.4f}  "
+            f"{s['segment']:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['displacement']:>9.4f}  "
             f"{cells(s['end_velocity'])}{deviation}"
         )
     lines.append(f"{'':>31}acceleration there, rad/s^2")
     for s in summary["segments"]:
-        lines.append(f"{s['segment'] + 1:>3} {'':>28}{cells(s['end_acceleration'])}")
+        lines.append(f"{s['segment']:>3} {'':>28}{cells(s['end_acceleration'])}")
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
 
@@ -87,7 +87,7 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
         return f"{label:>5} {cells} {ratio}"
 
     for seg in table["segments"]:
-        lines.append(row(str(seg["segment"] + 1), seg["times"]))
+        lines.append(row(str(seg["segment"]), seg["times"]))
     lines.append(row("total", table["total"]))
     return "\n".join(lines) + "\n"
 

@@ -7,6 +7,7 @@ from it evaluates exactly like the one that was planned, at any rate.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +24,7 @@ from ptp_tui.robot import Robot
 SAMPLE_SCHEMA = {
     "source": pl.String, "method": pl.String, "segment": pl.Int32, "t": pl.Float64, "joint": pl.String,
     "q": pl.Float64, "qd": pl.Float64, "qdd": pl.Float64, "qddd": pl.Float64,
+    "torque": pl.Float64, "torque_share": pl.Float64,  # robots with a model only (null otherwise)
 }
 # What a run was planned with (null where unknown), so written results can be re-planned.
 RUN_COLUMNS = {
@@ -59,6 +61,22 @@ PROFILE_COLUMNS = {
 }
 
 
+# Units of the columns of every table (a column not listed is a name, a flag or a count; verify.parquet's
+# value and limit are in the row's own `unit`). Positions are in metres for prismatic joints.
+SEGMENT_NUMBERING = "segment k runs from waypoint k-1 to waypoint k, counted from 1; waypoint 0 is the start"
+_Q, _V, _A, _J = "rad (m if prismatic)", "rad/s (m/s if prismatic)", "rad/s^2 (m/s^2 if prismatic)", "rad/s^3 (m/s^3 if prismatic)"
+COLUMN_UNITS = {
+    "t": "s", "q": _Q, "qd": _V, "qdd": _A, "qddd": _J, "torque": "N m", "torque_share": "1 (|torque| / rated torque)",
+    "q_start": _Q, "q_end": _Q, "displacement": _Q, "profile_distance": _Q, "deviation_end": _Q, "tolerance_end": _Q,
+    "v_limit": _V, "planned_velocity": _V, "peak_velocity": _V, "motion_qd0": _V, "qd_end": _V,
+    "a_limit": _A, "planned_acceleration": _A, "peak_acceleration": _A, "motion_qdd0": _A, "qdd_end": _A,
+    "j_limit": _J, "planned_jerk": _J, "phase_jerks": _J,
+    **dict.fromkeys(("dsf", "vsf", "asf", "jsf", "vsf_o", "asf_o", "jsf_o", "torque_margin", "utilisation"), "1"),
+    **dict.fromkeys(("start_time", "duration", "t_jerk", "t_acc", "t_cruise", "accel_time", "motion_start",
+                     "motion_duration", "phase_durations", "time", "total_time", "plan_seconds"), "s"),
+    "rate": "Hz",
+}
+
 # The most rows (times x joints) one samples table may hold, about 1.2 GB in memory: a rate or a motion
 # beyond it is a mistake to report, not a reason to run out of memory.
 MAX_SAMPLE_ROWS = 10_000_000
@@ -74,23 +92,38 @@ def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
         )
 
 
-def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
-    """Long-format samples at `rate` Hz plus every phase boundary and waypoint time."""
+def samples_frame(traj: Trajectory, rate: float, source: str, robot: Robot | None = None) -> pl.DataFrame:
+    """Long-format samples at `rate` Hz plus every phase boundary and waypoint time; on a `robot` with a model,
+    the joint torque and its share of rated torque at each."""
     check_sample_rows(traj, rate, source)
     t = traj.sample_times(rate)
     state = traj.evaluate(t)
     n_t, n_j = state.q.shape
+    torque, share = sample_torques(robot, state)
     return pl.DataFrame(
         {
             "source": [source] * (n_t * n_j),
             "method": [traj.method] * (n_t * n_j),
-            "segment": np.repeat(traj.segment_at(t), n_j).astype(np.int32),
+            "segment": np.repeat(traj.segment_at(t) + 1, n_j).astype(np.int32),
             "t": np.repeat(t, n_j),
             "joint": np.tile(np.array(traj.joint_names, dtype=object), n_t),
             "q": state.q.ravel(), "qd": state.qd.ravel(), "qdd": state.qdd.ravel(), "qddd": state.qddd.ravel(),
+            "torque": torque, "torque_share": share,
         },
         schema=SAMPLE_SCHEMA,
     )
+
+
+def sample_torques(robot: Robot | None, state: Any) -> tuple[Any, Any]:
+    """Per sample and joint (flat), the joint torque (verify.joint_torques: RNEA plus friction) and |torque| over
+    rated torque; None (null columns) for robots without a model, null shares for joints without a rating."""
+    if robot is None or not robot.has_dynamics:
+        return None, None
+    from ptp_tui.verify import joint_torques
+
+    tau = joint_torques(robot, state)
+    rated = np.array([np.nan if j.rated_torque is None else j.rated_torque for j in robot.joints])
+    return tau.ravel(), pl.Series(np.abs(tau / rated).ravel()).fill_nan(None)
 
 
 def run_parameters(robot: Robot, config: str | None, accel: str) -> dict[str, Any]:
@@ -122,7 +155,7 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     p = traj.profiles
     data = {
         "source": [source] * (n_s * n_j), "method": [traj.method] * (n_s * n_j),
-        "segment": per_segment(np.arange(n_s)).astype(np.int32),
+        "segment": per_segment(np.arange(1, n_s + 1)).astype(np.int32),
         "joint": np.tile(names, n_s), "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
@@ -160,9 +193,9 @@ def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
     if not frame.select(pl.all_horizontal(pl.col(numbers).is_finite().fill_null(False)).all()).item():
         raise PtpError(f"{what}: empty, NaN or infinite values; plan it again")
     n_j = int(frame["joint_index"].max()) + 1
-    n_s = int(frame["segment"].max()) + 1
+    n_s = int(frame["segment"].max())  # counted from 1 (SEGMENT_NUMBERING)
     cells = frame.select(pl.struct("segment", "joint_index").n_unique()).item()
-    if frame.height != n_s * n_j or cells != n_s * n_j or frame["segment"].min() != 0 or frame["joint_index"].min() != 0:
+    if frame.height != n_s * n_j or cells != n_s * n_j or frame["segment"].min() != 1 or frame["joint_index"].min() != 0:
         raise PtpError(f"{what}: {frame.height} rows, not one per segment and joint ({n_s} x {n_j}); plan it again")
 
 
@@ -214,7 +247,7 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict
     data: dict[str, Any] = {col: [None] * rows for col in SEGMENT_SCHEMA}
     data.update({
         "source": [source] * rows, "method": [traj.method] * rows,
-        "segment": np.repeat(np.arange(n_s), n_j).astype(np.int32),
+        "segment": np.repeat(np.arange(1, n_s + 1), n_j).astype(np.int32),
         "joint": np.tile(np.array(traj.joint_names, dtype=object), n_s),
         "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
@@ -268,20 +301,36 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
 
 def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
-    before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix."""
-    replace_all({Path(path): (lambda tmp, f=frame: f.write_parquet(tmp, metadata=metadata)) for path, frame in frames.items()})
+    before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix.
+    Every file carries the project version and its columns' units in its metadata, beside `metadata`."""
+    replace_all({
+        Path(path): (lambda tmp, f=frame: f.write_parquet(tmp, metadata={**table_metadata(f), **(metadata or {})}))
+        for path, frame in frames.items()
+    })
+
+
+def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
+    """The parquet metadata every table carries: ptp_version, ptp_units (column: unit, as JSON) and how
+    segments are numbered."""
+    from ptp_tui import __version__
+
+    units = {c: COLUMN_UNITS[c] for c in frame.columns if c in COLUMN_UNITS}
+    return {"ptp_version": __version__, "ptp_units": json.dumps(units), "ptp_segments": SEGMENT_NUMBERING}
+
 
 
 def write_plan(
-    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None
+    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None,
+    robot: Robot | None = None,
 ) -> None:
-    """Write the segments (with the `run` parameters), at a positive rate the samples, and the verification
-    `reports` of every trajectory (a samples or verify.parquet of an earlier run that this one lacks is removed)."""
+    """Write the segments (with the `run` parameters), at a positive rate the samples (with torques on a `robot`
+    with a model), and the verification `reports` of every trajectory (a samples or verify.parquet of an earlier
+    run that this one lacks is removed)."""
     if out.exists() and not out.is_dir():
         raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
     frames = {  # all built before any is written, so an error here writes nothing
         "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
-        "samples.parquet": pl.concat([samples_frame(t, rate, source) for t in trajs]) if rate > 0 else None,
+        "samples.parquet": pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
         "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
@@ -342,7 +391,7 @@ def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) ->
     quantities = np.tile(np.array(report.quantities, dtype=object), n_s * n_j)
     data = {
         "source": [source] * rows, "method": [report.method] * rows,
-        "segment": np.repeat(np.arange(n_s), n_j * n_q).astype(np.int32),
+        "segment": np.repeat(np.arange(1, n_s + 1), n_j * n_q).astype(np.int32),
         "joint": np.tile(np.repeat(np.array(report.joint_names, dtype=object), n_q), n_s),
         "quantity": quantities, "unit": [UNITS[q] for q in quantities],
         "value": flat(report.value), "limit": flat(report.limit), "utilisation": flat(report.utilisation),

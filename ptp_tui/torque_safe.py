@@ -105,7 +105,7 @@ def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
         "method": result.trajectory.method, "time_before": result.time_before,
         "time_after": result.trajectory.total_time, "time_cost": result.time_cost,
         "slowed": [
-            {"segment": int(k), "velocity_factor": float(v), "acceleration_factor": float(a), "jerk_factor": float(j)}
+            {"segment": int(k) + 1, "velocity_factor": float(v), "acceleration_factor": float(a), "jerk_factor": float(j)}
             for k, (v, a, j) in zip(result.slowed, result.factors[result.slowed])
         ],
     }

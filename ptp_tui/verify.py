@@ -179,7 +179,8 @@ def report_summary(report: VerifyReport) -> dict[str, Any]:
     """The report as plain JSON-ready data: verdict, per joint and quantity peaks, and every violation."""
 
     def plain(f: Finding) -> dict[str, Any]:
-        return {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in asdict(f).items()}
+        plain = {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in asdict(f).items()}
+        return {**plain, "segment": f.segment + 1}  # counted from 1, as in every output
 
     return {
         "method": report.method, "passed": report.ok, "n_samples": report.n_samples, "tolerance": report.tolerance,

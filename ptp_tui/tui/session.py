@@ -205,7 +205,7 @@ class Session:
         if folder.exists() and not folder.is_dir():
             raise PtpError(f"{folder}: exists and is not a folder; choose a folder to save into")
         reports = [run.verification] if run.verification else None
-        write_plan([run.trajectory], folder, rate, run.source, run.parameters(), reports)
+        write_plan([run.trajectory], folder, rate, run.source, run.parameters(), reports, run.robot)
         return folder / "segments.parquet"
 
 

@@ -130,7 +130,7 @@ class SegmentsTable(Table):
 def _segment(s: dict) -> list:
     limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
     return [
-        s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
+        s["segment"], number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
         number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
         number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
     ]
@@ -141,7 +141,7 @@ def _continuous_segment(s: dict) -> list:
     fastest = max(speeds, key=lambda j: abs(speeds[j]))
     deviation = max(abs(d) for d in s["end_deviation"].values())
     return [
-        s["segment"] + 1, number(s["start_time"], 3), number(s["duration"]), number(s["displacement"]),
+        s["segment"], number(s["start_time"], 3), number(s["duration"]), number(s["displacement"]),
         number(abs(speeds[fastest]), 3), fastest if round(speeds[fastest], 3) else "-", number(deviation, 6),
     ]
 
@@ -205,7 +205,7 @@ class CompareTable(Table):
             ratio_cells = [Text("-" if ratios[m] is None else f"{ratios[m]:.3f}", justify="right") for m in methods[1:]]
             return [label, *(number(times[m]) for m in methods), *ratio_cells]
 
-        rows = [row(s["segment"] + 1, s["times"], s[ratio_key]) for s in table["segments"]]
+        rows = [row(s["segment"], s["times"], s[ratio_key]) for s in table["segments"]]
         rows.append(row(Text("total", style="bold"), table["total"], table["total_ratio"]))
         self.fill(rows, segment)
 
@@ -220,7 +220,7 @@ class WhatIfTable(Table):
         before = (run.original or run).trajectory.durations
         rows = []
         for s in segment_summary(run.trajectory):
-            k = s["segment"]
+            k = s["segment"] - 1
             change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
             rows.append([
                 k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
