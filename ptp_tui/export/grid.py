@@ -48,7 +48,8 @@ def sample_grid(written: Written, rate: float) -> GridSamples:
 
 def evaluate_at(written: Written, t: np.ndarray) -> GridSamples:
     """The state, and where the robot has a model the joint torques, at times `t`."""
-    state = written.trajectory.evaluate(t)
+    exact = written.trajectory.evaluate(t)
+    state = State(exact.q + 0.0, exact.qd + 0.0, exact.qdd + 0.0, exact.qddd + 0.0)  # -0.0 written as 0.0
     torque = None
     if written.robot.has_dynamics:
         from ptp_tui.verify import joint_torques
