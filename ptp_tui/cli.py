@@ -236,7 +236,7 @@ def plan(
     if out is not None:
         from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
+        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports, bot))
     summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
@@ -587,6 +587,13 @@ def tui(
     from ptp_tui.tui.app import PtpApp
 
     PtpApp(session).run()
+
+
+from ptp_tui.export_commands import export, plot  # noqa: E402  (its module imports this one's helpers lazily)
+
+app.command()(export)
+app.command()(plot)
+
 
 def main() -> None:
     """Console entry point."""
