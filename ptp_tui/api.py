@@ -39,65 +39,55 @@ def plan_robot(
 
 
 def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, Any]]:
-    """Per segment: duration, max-displacement joint, operational factors and limiting joints."""
+    """Per segment: duration, max-displacement joint, operational factors and limiting joints.
+
+    Every column is computed once over all segments, so the cost is linear in their number.
+    """
     if isinstance(traj, ContinuousTrajectory):
         return continuous_summary(traj)
-    names = traj.joint_names
+    names = np.array([*traj.joint_names, None], dtype=object)  # index -1: no joint
+    moving = traj.max_joint >= 0
     factors = traj.operational_factors
-    limiting = traj.limiting_joints
-    rows = []
-    for k in range(traj.n_segments):
-        moving = traj.max_joint[k] >= 0
-        active = _active_limits(traj, k) if moving else []
-        rows.append(
-            {
-                "segment": k,
-                "start_time": float(traj.start_times[k]),
-                "duration": float(traj.durations[k]),
-                "max_joint": names[traj.max_joint[k]] if moving else None,
-                "displacement": float(traj.profiles.distance[k]),
-                "vsf_o": float(factors[k, 0]),
-                "asf_o": float(factors[k, 1]),
-                "jsf_o": float(factors[k, 2]),
-                "planned_velocity": float(traj.planned.velocity[k, 0]),
-                "planned_acceleration": float(traj.planned.acceleration[k, 0]),
-                "planned_jerk": float(traj.planned.jerk[k, 0]),
-                "limited_by": {q: names[limiting[k, i]] for i, q in enumerate("vaj") if q in active},
-            }
-        )
-    return rows
-
-
-def _active_limits(traj: Trajectory, k: int) -> list[str]:
-    """Which limits the segment's profile actually reaches: v if it cruises, a if it holds a_max, j always."""
-    active = ["j"]
-    if traj.profiles.reaches_acceleration[k]:
-        active.insert(0, "a")
-    if traj.profiles.reaches_velocity[k]:
-        active.insert(0, "v")
-    return active
+    p = traj.profiles
+    active = np.stack([p.reaches_velocity, p.reaches_acceleration, np.ones(traj.n_segments, bool)], axis=1) & moving[:, None]
+    limiting = np.where(active, traj.limiting_joints, -1)
+    columns = {
+        "segment": range(traj.n_segments),
+        "start_time": traj.start_times.tolist(),
+        "duration": traj.durations.tolist(),
+        "max_joint": names[traj.max_joint].tolist(),
+        "displacement": p.distance.tolist(),
+        "vsf_o": factors[:, 0].tolist(), "asf_o": factors[:, 1].tolist(), "jsf_o": factors[:, 2].tolist(),
+        "planned_velocity": traj.planned.velocity[:, 0].tolist(),
+        "planned_acceleration": traj.planned.acceleration[:, 0].tolist(),
+        "planned_jerk": traj.planned.jerk[:, 0].tolist(),
+        "limited_by": [
+            {q: j for q, j in zip("vaj", row) if j is not None} for row in names[limiting].tolist()
+        ],
+    }
+    keys = tuple(columns)
+    return [dict(zip(keys, row)) for row in zip(*columns.values())]
 
 
 def continuous_summary(traj: ContinuousTrajectory) -> list[dict[str, Any]]:
     """Per segment of a continuous trajectory: its times and, per joint, how it passes the waypoint it ends on."""
     names = traj.joint_names
-    passing, deviation = traj.passing, traj.deviation
+    passing = traj.passing
 
-    def per_joint(values: np.ndarray) -> dict[str, float]:
-        return {n: float(x) for n, x in zip(names, values)}
+    def per_joint(values: np.ndarray) -> list[dict[str, float]]:
+        return [dict(zip(names, row)) for row in values[1:].tolist()]
 
-    return [
-        {
-            "segment": k,
-            "start_time": float(traj.start_times[k]),
-            "duration": float(traj.durations[k]),
-            "displacement": float(np.abs(traj.displacement[k]).max(initial=0.0)),
-            "end_velocity": per_joint(passing.qd[k + 1]),
-            "end_acceleration": per_joint(passing.qdd[k + 1]),
-            "end_deviation": per_joint(deviation[k + 1]),
-        }
-        for k in range(traj.n_segments)
-    ]
+    columns = {
+        "segment": range(traj.n_segments),
+        "start_time": traj.start_times.tolist(),
+        "duration": traj.durations.tolist(),
+        "displacement": np.abs(traj.displacement).max(axis=1, initial=0.0).tolist(),
+        "end_velocity": per_joint(passing.qd),
+        "end_acceleration": per_joint(passing.qdd),
+        "end_deviation": per_joint(traj.deviation),
+    }
+    keys = tuple(columns)
+    return [dict(zip(keys, row)) for row in zip(*columns.values())]
 
 
 def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> dict[str, Any]:

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Iterator
+
+LONG = 60  # a table of more segments than this shows its first HEAD and last TAIL rows (--json has all)
+HEAD, TAIL = 40, 10
 
 
 def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
@@ -27,20 +30,32 @@ def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
     where = f"{robot}" + (f", configuration {config}" if config else "")
     if summary["method"] == "continuous":
         return format_continuous(summary, where)
+    w = max([9, *(len(s["max_joint"] or "-") for s in summary["segments"])])
     lines = [
         f"{summary['method']} method on {where}: {summary['source']}",
-        f"{'seg':>3} {'start s':>8} {'time s':>8} {'max joint':>9} {'disp rad':>9} "
+        f"{'seg':>3} {'start s':>8} {'time s':>8} {'max joint':>{w}} {'disp rad':>9} "
         f"{'VSF_o':>6} {'ASF_o':>6} {'JSF_o':>6} {'v rad/s':>8} {'a rad/s2':>9} {'j rad/s3':>9}  limited by",
     ]
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
         lines.append(
-            f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>9} "
+            f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>{w}} "
             f"{s['displacement']:>9.4f} {s['vsf_o']:>6.3f} {s['asf_o']:>6.3f} {s['jsf_o']:>6.3f} "
             f"{s['planned_velocity']:>8.3f} {s['planned_acceleration']:>9.3f} {s['planned_jerk']:>9.2f}  {limited}"
         )
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
+
+
+def shown(rows: list[Any], lines: list[str]) -> Iterator[Any]:
+    """The rows a terminal table prints: all of a short table, else the first HEAD and the last TAIL, with a line
+    in `lines` saying how many are left out between them."""
+    if len(rows) <= LONG:
+        yield from rows
+        return
+    yield from rows[:HEAD]
+    lines.append(f"... {len(rows) - HEAD - TAIL:,} segments not shown (--json and --out hold every one) ...")
+    yield from rows[-TAIL:]
 
 
 def format_continuous(summary: dict[str, Any], where: str) -> str:
@@ -59,14 +74,14 @@ def format_continuous(summary: dict[str, Any], where: str) -> str:
         f"{'seg':>3} {'start s':>8} {'time s':>8} {'disp rad':>9}  {joints}" + ("  max dev rad" if zone else ""),
         f"{'':>31}velocity at the segment's end waypoint, rad/s",
     ]
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         deviation = f"  {max(abs(x) for x in s['end_deviation'].values()):>11.6f}" if zone else ""
         lines.append(
             f"{s['segment'] + 1:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['displacement']:>9.4f}  "
             f"{cells(s['end_velocity'])}{deviation}"
         )
     lines.append(f"{'':>31}acceleration there, rad/s^2")
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         lines.append(f"{s['segment'] + 1:>3} {'':>28}{cells(s['end_acceleration'])}")
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
@@ -86,7 +101,7 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
         ratio = " ".join(f"{(times[m] / times[first] if times[first] > 0 else float('nan')):>20.3f}" for m in methods[1:])
         return f"{label:>5} {cells} {ratio}"
 
-    for seg in table["segments"]:
+    for seg in shown(table["segments"], lines):
         lines.append(row(str(seg["segment"] + 1), seg["times"]))
     lines.append(row("total", table["total"]))
     return "\n".join(lines) + "\n"

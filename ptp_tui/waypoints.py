@@ -8,8 +8,12 @@ with no header is read in the robot's joint order. Degrees are converted once, h
 
 from __future__ import annotations
 
+import errno
+import io
 import math
 import re
+import stat
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +23,7 @@ from ptp_tui.errors import PtpError
 from ptp_tui.planner import MAX_STEP
 
 GENERIC = re.compile(r"^[jJ](\d+)$")
+SHOWN = 5  # names an error line lists before "and N more"
 
 
 @dataclass(frozen=True)
@@ -43,10 +48,7 @@ def read_waypoints(
     `degrees` converts the angles of revolute joints; the columns of `prismatic` joints stay in metres.
     """
     path = Path(path)
-    if path.is_dir():
-        raise PtpError(f"{path}: is a folder; give one waypoint file (ptp batch plans many)")
-    if not path.is_file():
-        raise PtpError(f"{path}: no such waypoint file")
+    _check_file(path)
     if path.suffix.lower() == ".parquet":
         header, rows, lines = _parquet_rows(path)
         where = "columns"
@@ -54,7 +56,7 @@ def read_waypoints(
         header, rows, lines, header_line = _csv_rows(path)
         where = f"line {header_line}"
     order = _column_order(path, where, header, rows, joint_names)
-    values = np.array([[row[c] for c in order] for row in rows], float).reshape(len(rows), len(joint_names))
+    values = rows[:, order] if rows.size else np.zeros((len(rows), len(joint_names)))
     linear = np.array(prismatic if prismatic is not None else [False] * len(joint_names), bool)
     if degrees:
         values[:, ~linear] = np.deg2rad(values[:, ~linear])
@@ -66,34 +68,106 @@ def read_waypoints(
     return Waypoints(values, tuple(joint_names), str(path), tuple(lines))
 
 
-def _csv_rows(path: Path) -> tuple[list[str] | None, list[list[float]], list[int], int]:
-    """Header (None if the first line holds numbers), rows, their line numbers, and the header's line."""
+def _check_file(path: Path) -> None:
+    """A regular file that exists, found without opening it (a FIFO would block), or one line saying why not."""
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise PtpError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+        mode = path.stat().st_mode
     except OSError as exc:
+        if exc.errno == errno.ENOENT:
+            raise PtpError(f"{path}: no such waypoint file") from None
+        if exc.errno == errno.ELOOP:
+            raise PtpError(f"{path}: a symbolic link loop (too many levels of symbolic links)") from None
         raise PtpError(f"{path}: cannot read: {exc.strerror}") from None
-    entries = [(n, line.split("#", 1)[0].strip()) for n, line in enumerate(text.splitlines(), start=1)]
-    entries = [(n, line) for n, line in entries if line]
-    if not entries:
+    if stat.S_ISDIR(mode):
+        raise PtpError(f"{path}: is a folder; give one waypoint file (ptp batch plans many)")
+    if not stat.S_ISREG(mode):
+        raise PtpError(f"{path}: not a regular file (a FIFO, socket or device); give a waypoint file")
+
+
+def _csv_rows(path: Path) -> tuple[list[str] | None, np.ndarray, list[int], int]:
+    """Header (None if the first line holds numbers), rows, their line numbers, and the header's line.
+
+    The rows are parsed by numpy at once; only a file numpy refuses is read again line by line,
+    to name the line and cell that is wrong.
+    """
+    text = _text(path)
+    found = FIRST_LINE.search(text)
+    if found is None:
         raise PtpError(f"{path}: empty file; expected a header of joint names and one waypoint per row")
-    sep = _separator(entries[0][1])
-    first = _split(entries[0][1], sep)
+    header_line = text.count("\n", 0, found.start()) + 1
+    content = found.group(1).split("#", 1)[0].strip()
+    sep = _separator(content)
+    first = _split(content, sep)
     header = None if all(_is_number(c) for c in first) else first
     if header is not None and "" in header:
         col = header.index("") + 1
-        raise PtpError(f"{path}: line {entries[0][0]}: column {col} of the header has no name (a separator too many?)")
-    body = entries[1:] if header is not None else entries
-    width = len(first)
+        raise PtpError(f"{path}: line {header_line}: column {col} of the header has no name (a separator too many?)")
+    start = found.end() + 1 if header is not None else found.start()
+    first_line = header_line + (header is not None)
+    body = text[start:]
+    rows = _parse(body, sep, len(first))
+    if rows is None:
+        rows, lines = _rows_by_line(path, body, first_line, sep, header, len(first))
+        return header, rows, lines, header_line
+    if len(rows) == body.rstrip().count("\n") + bool(body.strip()):
+        return header, rows, list(range(first_line, first_line + len(rows))), header_line
+    lines = [n for n, line in enumerate(body.split("\n"), start=first_line) if line.split("#", 1)[0].strip()]
+    return header, rows, lines, header_line
+
+
+FIRST_LINE = re.compile(r"^[ \t\f\v]*([^#\s][^\n]*)$", re.MULTILINE)  # the first line that holds more than a comment
+BLANK_LINES = re.compile(r"^[ \t\f\v]*(#[^\n]*)?$", re.MULTILINE)  # lines numpy would not skip as empty
+NUMBER = re.compile(r"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|inf(inity)?|nan)", re.IGNORECASE | re.ASCII)
+BOM = "\ufeff"
+
+
+def _text(path: Path) -> str:
+    """The file as text with one line end, without byte-order marks; not UTF-8 (UTF-16 among others) is an error."""
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise PtpError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise PtpError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+    nul = text.find("\x00")
+    if nul >= 0:
+        raise PtpError(f"{path}: not a UTF-8 text file (a NUL character at byte {data.find(0)}; UTF-16?)")
+    return text.lstrip(BOM).replace("\r\n", "\n").replace("\r", "\n")
+
+
+def _parse(body: str, sep: str | None, width: int) -> np.ndarray | None:
+    """Every row of the body at once, (n_rows, width); None where numpy refuses it or a value is not finite.
+
+    Lines of white space (and comments) numpy does not skip are blanked only when it needs that.
+    """
+    for text in (body, BLANK_LINES.sub("", body)):
+        if not text.strip():
+            return np.zeros((0, width))
+        try:
+            rows = np.loadtxt(io.StringIO(text), delimiter=sep, comments="#", ndmin=2, dtype=float)
+        except ValueError:
+            continue
+        return rows if rows.shape[1] == width and np.isfinite(rows).all() else None
+    return None
+
+
+def _rows_by_line(
+    path: Path, body: str, first_line: int, sep: str | None, header: list[str] | None, width: int
+) -> tuple[np.ndarray, list[int]]:
+    """Rows and their line numbers, line by line, raising on the first line that is wrong."""
     rows, lines = [], []
-    for n, line in body:
+    for n, line in enumerate(body.split("\n"), start=first_line):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
         cells = _split(line, sep)
         if len(cells) != width:
             raise PtpError(f"{path}: line {n}: {len(cells)} values, expected {width} (one per column of the header)")
         rows.append([_cell(path, n, i, c, header) for i, c in enumerate(cells)])
         lines.append(n)
-    return header, rows, lines, entries[0][0]
+    return np.array(rows, float).reshape(len(rows), width), lines
 
 
 def _separator(line: str) -> str | None:
@@ -108,68 +182,82 @@ def _split(line: str, sep: str | None) -> list[str]:
 
 
 def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
+    """What numpy's and polars' CSV readers take as a number (not Python's 1_5 or full-width digits)."""
+    return NUMBER.fullmatch(cell) is not None
 
 
 def _cell(path: Path, line: int, col: int, cell: str, header: list[str] | None) -> float:
     name = header[col] if header else f"column {col + 1}"
-    try:
-        value = float(cell)
-    except ValueError:
+    if not _is_number(cell):
         hint = " (decimal comma? use '.')" if re.fullmatch(r"-?\d+,\d+", cell) else ""
-        raise PtpError(f"{path}: line {line}, {name}: {cell!r} is not a number{hint}") from None
+        raise PtpError(f"{path}: line {line}, {name}: {cell!r} is not a number{hint}")
+    value = float(cell)
     if not math.isfinite(value):
         raise PtpError(f"{path}: line {line}, {name}: {cell} is not a finite number")
     return value
 
 
-def _parquet_rows(path: Path) -> tuple[list[str], list[list[float]], list[int]]:
+def _parquet_rows(path: Path) -> tuple[list[str], np.ndarray, list[int]]:
+    """Header and rows of a parquet file of numeric columns; the first cell that is not a finite number is named."""
     import polars as pl
 
     try:
         frame = pl.read_parquet(path)
     except Exception as exc:  # polars raises several types for unreadable files
-        raise PtpError(f"{path}: not a readable parquet file: {exc}") from None
+        raise PtpError(f"{path}: not a readable parquet file: {_short(str(exc))}") from None
     header = list(frame.columns)
-    rows = []
-    for r, record in enumerate(frame.iter_rows(), start=1):
-        row = []
-        for name, value in zip(header, record):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise PtpError(f"{path}: row {r}, {name}: {value!r} is not a finite number")
-            row.append(float(value))
-        rows.append(row)
-    return header, rows, list(range(1, len(rows) + 1))
+    numeric = [dtype.is_numeric() for dtype in frame.dtypes]
+    numbers = [pl.col(c).cast(pl.Float64) for c, ok in zip(header, numeric) if ok]
+    rows = frame.select(numbers).to_numpy() if numbers else None
+    bad = np.zeros((frame.height, len(header)), bool)
+    bad[:, [not ok for ok in numeric]] = True
+    if rows is not None:
+        bad[:, np.flatnonzero(numeric)] |= ~np.isfinite(rows)
+    if bad.any():
+        r, c = map(int, np.argwhere(bad)[0])
+        raise PtpError(f"{path}: row {r + 1}, {header[c]}: {frame[r, c]!r} is not a finite number")
+    values = rows if rows is not None else np.zeros((frame.height, 0))
+    return header, values.reshape(frame.height, len(header)), list(range(1, frame.height + 1))
+
+
+def _short(text: str, most: int = 200) -> str:
+    """A library's message on one line and at most `most` characters."""
+    line = " ".join(text.split())
+    return line if len(line) <= most else line[: most - 3] + "..."
+
+
+def _names(names: list[str], shown: int = SHOWN) -> str:
+    """The first `shown` names and how many more there are: an error line stays short with 100,000 columns."""
+    more = f" and {len(names) - shown:,} more" if len(names) > shown else ""
+    return ", ".join(names[:shown]) + more
 
 
 def _column_order(
-    path: Path, where: str, header: list[str] | None, rows: list[list[float]], names: tuple[str, ...]
+    path: Path, where: str, header: list[str] | None, rows: np.ndarray, names: tuple[str, ...]
 ) -> list[int]:
     """Column index of each robot joint, from the header (robot names or j1..jn)."""
     n = len(names)
     if header is None:
-        if rows and len(rows[0]) != n:
-            raise PtpError(f"{path}: {len(rows[0])} columns and no header, but the robot has {n} joints")
+        if rows.shape[1] != n:
+            raise PtpError(f"{path}: {rows.shape[1]} columns and no header, but the robot has {n} joints")
         return list(range(n))
-    dupes = sorted({h for h in header if header.count(h) > 1})
+    counts = Counter(header)
+    dupes = sorted(h for h, k in counts.items() if k > 1)
     if dupes:
-        raise PtpError(f"{path}: {where}: column(s) {', '.join(dupes)} appear more than once")
+        raise PtpError(f"{path}: {where}: column(s) {_names(dupes)} appear more than once")
     if set(header) == set(names):
         return [header.index(name) for name in names]
     generic = [GENERIC.match(h) for h in header]
     if all(generic) and sorted(int(m.group(1)) for m in generic) == list(range(1, n + 1)):
         return [[int(m.group(1)) for m in generic].index(i) for i in range(1, n + 1)]
-    unknown = [h for h in header if h not in names]
-    missing = [nm for nm in names if nm not in header]
+    known = set(names)
+    unknown = [h for h in header if h not in known]
+    missing = [nm for nm in names if nm not in counts]
     parts = []
     if unknown:
-        parts.append(f"unknown joint(s) {', '.join(unknown)}")
+        parts.append(f"unknown joint(s) {_names(unknown)}")
     if missing:
-        parts.append(f"missing joint(s) {', '.join(missing)}")
+        parts.append(f"missing joint(s) {_names(missing)}")
     raise PtpError(f"{path}: {where}: {'; '.join(parts)}; the robot's joints are {', '.join(names)} (or use j1..j{n})")
 
 
