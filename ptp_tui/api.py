@@ -38,13 +38,15 @@ def plan_robot(
     return plan(positions, limits, robot.joint_names, method)
 
 
-def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, Any]]:
-    """Per segment: duration, max-displacement joint, operational factors and limiting joints.
+def segment_summary(traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+    """Per segment (those at the indices `take`, default all): duration, max-displacement joint, operational
+    factors and limiting joints.
 
     Every column is computed once over all segments, so the cost is linear in their number.
     """
     if isinstance(traj, ContinuousTrajectory):
-        return continuous_summary(traj)
+        return continuous_summary(traj, take)
+    pick = slice(None) if take is None else take
     names = np.array([*traj.joint_names, None], dtype=object)  # index -1: no joint
     moving = traj.max_joint >= 0
     factors = traj.operational_factors
@@ -52,46 +54,52 @@ def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, A
     active = np.stack([p.reaches_velocity, p.reaches_acceleration, np.ones(traj.n_segments, bool)], axis=1) & moving[:, None]
     limiting = np.where(active, traj.limiting_joints, -1)
     columns = {
-        "segment": range(traj.n_segments),
-        "start_time": traj.start_times.tolist(),
-        "duration": traj.durations.tolist(),
-        "max_joint": names[traj.max_joint].tolist(),
-        "displacement": p.distance.tolist(),
-        "vsf_o": factors[:, 0].tolist(), "asf_o": factors[:, 1].tolist(), "jsf_o": factors[:, 2].tolist(),
-        "planned_velocity": traj.planned.velocity[:, 0].tolist(),
-        "planned_acceleration": traj.planned.acceleration[:, 0].tolist(),
-        "planned_jerk": traj.planned.jerk[:, 0].tolist(),
-        "limited_by": [
-            {q: j for q, j in zip("vaj", row) if j is not None} for row in names[limiting].tolist()
-        ],
+        "segment": np.arange(traj.n_segments)[pick],
+        "start_time": traj.start_times[pick],
+        "duration": traj.durations[pick],
+        "max_joint": names[traj.max_joint[pick]],
+        "displacement": p.distance[pick],
+        "vsf_o": factors[pick, 0], "asf_o": factors[pick, 1], "jsf_o": factors[pick, 2],
+        "planned_velocity": traj.planned.velocity[pick, 0],
+        "planned_acceleration": traj.planned.acceleration[pick, 0],
+        "planned_jerk": traj.planned.jerk[pick, 0],
     }
+    limited = [{q: j for q, j in zip("vaj", row) if j is not None} for row in names[limiting[pick]].tolist()]
+    return _rows({**columns, "limited_by": limited})
+
+
+def _rows(columns: dict[str, Any]) -> list[dict[str, Any]]:
+    """One dict per row of equally long columns (arrays become plain Python numbers)."""
+    values = [c.tolist() if isinstance(c, np.ndarray) else c for c in columns.values()]
     keys = tuple(columns)
-    return [dict(zip(keys, row)) for row in zip(*columns.values())]
+    return [dict(zip(keys, row)) for row in zip(*values)]
 
 
-def continuous_summary(traj: ContinuousTrajectory) -> list[dict[str, Any]]:
-    """Per segment of a continuous trajectory: its times and, per joint, how it passes the waypoint it ends on."""
+def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+    """Per segment of a continuous trajectory (those at `take`, default all): its times and, per joint, how it
+    passes the waypoint it ends on."""
     names = traj.joint_names
     passing = traj.passing
+    pick = slice(None) if take is None else take
 
     def per_joint(values: np.ndarray) -> list[dict[str, float]]:
-        return [dict(zip(names, row)) for row in values[1:].tolist()]
+        return [dict(zip(names, row)) for row in values[1:][pick].tolist()]
 
-    columns = {
-        "segment": range(traj.n_segments),
-        "start_time": traj.start_times.tolist(),
-        "duration": traj.durations.tolist(),
-        "displacement": np.abs(traj.displacement).max(axis=1, initial=0.0).tolist(),
+    return _rows({
+        "segment": np.arange(traj.n_segments)[pick],
+        "start_time": traj.start_times[pick],
+        "duration": traj.durations[pick],
+        "displacement": np.abs(traj.displacement).max(axis=1, initial=0.0)[pick],
         "end_velocity": per_joint(passing.qd),
         "end_acceleration": per_joint(passing.qdd),
         "end_deviation": per_joint(traj.deviation),
-    }
-    keys = tuple(columns)
-    return [dict(zip(keys, row)) for row in zip(*columns.values())]
+    })
 
 
-def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> dict[str, Any]:
-    """The whole plan as plain data, the same as `ptp plan --json` prints."""
+def trajectory_summary(
+    traj: Trajectory | ContinuousTrajectory, source: str, take: np.ndarray | None = None
+) -> dict[str, Any]:
+    """The whole plan as plain data, the same as `ptp plan --json` prints (only the segments at `take`, if given)."""
     extra = {"blend": traj.blend} if isinstance(traj, ContinuousTrajectory) else {}
     return {
         "source": source,
@@ -99,7 +107,7 @@ def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> 
         **extra,
         "total_time": traj.total_time,
         "n_segments": traj.n_segments,
-        "segments": segment_summary(traj),
+        "segments": segment_summary(traj, take),
     }
 
 

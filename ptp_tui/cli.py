@@ -155,11 +155,16 @@ def plan(
         from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
         guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
-    summaries = [trajectory_summary(t, str(waypoints)) for t in trajs]
+    from ptp_tui.report import shown_segments
+
+    take = None if as_json else shown_segments(trajs[0].n_segments)  # a terminal table shows a long plan's ends
+    summaries = [trajectory_summary(t, str(waypoints), take) for t in trajs]
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
         checks = check_summaries(safe, reports)
-        typer.echo(json.dumps({**header, "trajectories": summaries, "comparison": comparison(summaries), **checks}, indent=2))
+        from ptp_tui.json_text import dumps
+
+        typer.echo(dumps({**header, "trajectories": summaries, "comparison": comparison(summaries), **checks}))
         exit_if_failed(reports, str(waypoints))
         return
     from ptp_tui.report import format_comparison, format_plan

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from typing import Any, Iterator
 
+import numpy as np
+
 LONG = 60  # a table of more segments than this shows its first HEAD and last TAIL rows (--json has all)
 HEAD, TAIL = 40, 10
 
@@ -18,9 +20,9 @@ def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         return {m: (t / times[0] if times[0] > 0 else None) for m, t in zip(methods, times)}
 
     segments = []
-    for k in range(len(base["segments"])):
+    for k, seg in enumerate(base["segments"]):
         times = [s["segments"][k]["duration"] for s in summaries]
-        segments.append({"segment": k, "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
+        segments.append({"segment": seg["segment"], "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
     totals = [s["total_time"] for s in summaries]
     return {"methods": methods, "segments": segments, "total": dict(zip(methods, totals)), "total_ratio": ratios(totals)}
 
@@ -48,14 +50,23 @@ def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
 
 
 def shown(rows: list[Any], lines: list[str]) -> Iterator[Any]:
-    """The rows a terminal table prints: all of a short table, else the first HEAD and the last TAIL, with a line
-    in `lines` saying how many are left out between them."""
-    if len(rows) <= LONG:
-        yield from rows
-        return
-    yield from rows[:HEAD]
-    lines.append(f"... {len(rows) - HEAD - TAIL:,} segments not shown (--json and --out hold every one) ...")
-    yield from rows[-TAIL:]
+    """The rows a terminal table prints: all of a short table, else the first HEAD and the last TAIL; where
+    segment numbers jump (also in rows already picked by `shown_segments`), a line in `lines` counts the rest."""
+    if len(rows) > LONG:
+        rows = rows[:HEAD] + rows[-TAIL:]
+    previous = -1
+    for row in rows:
+        if row["segment"] > previous + 1:
+            lines.append(f"... {row['segment'] - previous - 1:,} segments not shown (--json and --out hold every one) ...")
+        previous = row["segment"]
+        yield row
+
+
+def shown_segments(n_segments: int) -> np.ndarray | None:
+    """The segments a terminal table of `n_segments` prints (None: all), to summarise only those."""
+    if n_segments <= LONG:
+        return None
+    return np.r_[:HEAD, n_segments - TAIL : n_segments]
 
 
 def format_continuous(summary: dict[str, Any], where: str) -> str:

@@ -64,6 +64,22 @@ PROFILE_COLUMNS = {
 MAX_SAMPLE_ROWS = 10_000_000
 
 
+def constant(value: Any, rows: int, dtype: Any) -> pl.Series:
+    """A column of `rows` copies of `value`, without a Python list of that length."""
+    return pl.Series([value], dtype=dtype).new_from_index(0, rows)
+
+
+def names_at(names: tuple[str, ...], index: np.ndarray) -> pl.Series:
+    """The names at `index` as a String column (null at -1), without a Python list per row."""
+    index = np.asarray(index)
+    return pl.Series([*names, None], dtype=pl.String).gather(np.where(index >= 0, index, len(names)))
+
+
+def run_columns(run: dict[str, Any] | None, rows: int) -> dict[str, pl.Series]:
+    """The RUN_COLUMNS of `run` (null where it lacks one), repeated on every row."""
+    return {col: constant((run or {}).get(col), rows, dtype) for col, dtype in RUN_COLUMNS.items()}
+
+
 def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
     """Refuse, before any time is spent on it, a samples table of more than MAX_SAMPLE_ROWS rows."""
     rows = (traj.total_time * rate + 1) * len(traj.joint_names)
@@ -82,11 +98,11 @@ def samples_frame(traj: Trajectory, rate: float, source: str) -> pl.DataFrame:
     n_t, n_j = state.q.shape
     return pl.DataFrame(
         {
-            "source": [source] * (n_t * n_j),
-            "method": [traj.method] * (n_t * n_j),
+            "source": constant(source, n_t * n_j, pl.String),
+            "method": constant(traj.method, n_t * n_j, pl.String),
             "segment": np.repeat(traj.segment_at(t), n_j).astype(np.int32),
             "t": np.repeat(t, n_j),
-            "joint": np.tile(np.array(traj.joint_names, dtype=object), n_t),
+            "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_t)),
             "q": state.q.ravel(), "qd": state.qd.ravel(), "qdd": state.qdd.ravel(), "qddd": state.qddd.ravel(),
         },
         schema=SAMPLE_SCHEMA,
@@ -108,22 +124,23 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     if isinstance(traj, ContinuousTrajectory):
         return continuous_segments_frame(traj, source, run)
     n_s, n_j = traj.dsf.shape
-    names = np.array(traj.joint_names, dtype=object)
+    rows = n_s * n_j
 
     def per_segment(values: np.ndarray) -> np.ndarray:
         return np.repeat(values, n_j)
 
-    def joint_name(index: np.ndarray) -> list[str | None]:
-        return [names[i] if i >= 0 else None for i in np.repeat(index, n_j)]
+    def joint_name(index: np.ndarray) -> pl.Series:
+        return names_at(traj.joint_names, np.repeat(index, n_j))
 
     moving = traj.max_joint >= 0
     limiting = np.where(moving[:, None], traj.limiting_joints, -1)
     factors = traj.operational_factors
     p = traj.profiles
     data = {
-        "source": [source] * (n_s * n_j), "method": [traj.method] * (n_s * n_j),
+        "source": constant(source, rows, pl.String), "method": constant(traj.method, rows, pl.String),
         "segment": per_segment(np.arange(n_s)).astype(np.int32),
-        "joint": np.tile(names, n_s), "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
+        "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
+        "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
         "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
@@ -138,8 +155,8 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
         "start_time": per_segment(traj.start_times), "duration": per_segment(p.duration),
     }
     data.update({col: per_segment(getattr(p, field)) for field, col in PROFILE_COLUMNS.items()})
-    data.update({col: [(run or {}).get(col)] * (n_s * n_j) for col in RUN_COLUMNS})
-    data.update({col: [None] * (n_s * n_j) for col in CONTINUOUS_COLUMNS})
+    data.update(run_columns(run, rows))
+    data.update({col: constant(None, rows, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()})
     return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
 
 
@@ -189,8 +206,7 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTraj
     def column(col: str) -> np.ndarray:
         return first[col].to_numpy()
 
-    index = {name: i for i, name in enumerate(names)}
-    max_joint = np.array([index.get(m, -1) if m is not None else -1 for m in first["max_joint"].to_list()])
+    max_joint = first["max_joint"].replace_strict(names, range(n_j), default=-1, return_dtype=pl.Int64).fill_null(-1).to_numpy()
     waypoints = np.vstack([grid("q_start"), grid("q_end")[-1:]])
     profiles = Profiles(**{field: column(col) for field, col in PROFILE_COLUMNS.items()})
     return Trajectory(
@@ -211,26 +227,31 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict
     n_s, n_j = traj.n_segments, len(traj.joint_names)
     rows = n_s * n_j
     m, passing = traj.motions, traj.passing
-    data: dict[str, Any] = {col: [None] * rows for col in SEGMENT_SCHEMA}
+    data: dict[str, Any] = {col: constant(None, rows, dtype) for col, dtype in SEGMENT_SCHEMA.items()}
     data.update({
-        "source": [source] * rows, "method": [traj.method] * rows,
+        "source": constant(source, rows, pl.String), "method": constant(traj.method, rows, pl.String),
         "segment": np.repeat(np.arange(n_s), n_j).astype(np.int32),
-        "joint": np.tile(np.array(traj.joint_names, dtype=object), n_s),
+        "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
         "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(),
         "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
         "j_limit": traj.limits.jerk.ravel(),
         "start_time": np.repeat(traj.start_times, n_j), "duration": np.repeat(traj.durations, n_j),
-        "blend": [traj.blend] * rows,
+        "blend": constant(traj.blend, rows, pl.String),
         "motion_start": np.repeat(m.start, n_j), "motion_duration": np.repeat(m.duration, n_j),
         "motion_qd0": m.v0.ravel(), "motion_qdd0": m.a0.ravel(),
-        "phase_durations": m.t.reshape(rows, -1).tolist(), "phase_jerks": m.j.reshape(rows, -1).tolist(),
+        "phase_durations": phase_lists(m.t, rows), "phase_jerks": phase_lists(m.j, rows),
         "qd_end": passing.qd[1:].ravel(), "qdd_end": passing.qdd[1:].ravel(),
         "deviation_end": traj.deviation[1:].ravel(), "tolerance_end": traj.tolerance[1:].ravel(),
     })
-    data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
+    data.update(run_columns(run, rows))
     return pl.DataFrame(data, schema=SEGMENT_SCHEMA)
+
+
+def phase_lists(values: np.ndarray, rows: int) -> pl.Series:
+    """Per row, its phases' values (n_seg, n_joints, n_phases) as a List column, without Python lists."""
+    return pl.Series(np.ascontiguousarray(values.reshape(rows, -1))).cast(pl.List(pl.Float64))
 
 
 def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
@@ -244,7 +265,7 @@ def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
         return frame[col].to_numpy().reshape(n_s, n_j)
 
     def phases(col: str) -> np.ndarray:
-        return np.array(frame[col].to_list(), float).reshape(n_s, n_j, -1)
+        return frame[col].explode().to_numpy().astype(float).reshape(n_s, n_j, -1)
 
     start, duration = first["motion_start"].to_numpy(), first["motion_duration"].to_numpy()
     motions = Motions(start, duration, grid("q_start"), grid("motion_qd0"), grid("motion_qdd0"),
@@ -350,14 +371,15 @@ def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) ->
     def flat(values: np.ndarray) -> np.ndarray:
         return np.transpose(values, (1, 2, 0)).ravel()
 
-    quantities = np.tile(np.array(report.quantities, dtype=object), n_s * n_j)
+    quantity = np.tile(np.arange(n_q), n_s * n_j)
     data = {
-        "source": [source] * rows, "method": [report.method] * rows,
+        "source": constant(source, rows, pl.String), "method": constant(report.method, rows, pl.String),
         "segment": np.repeat(np.arange(n_s), n_j * n_q).astype(np.int32),
-        "joint": np.tile(np.repeat(np.array(report.joint_names, dtype=object), n_q), n_s),
-        "quantity": quantities, "unit": [UNITS[q] for q in quantities],
+        "joint": names_at(report.joint_names, np.tile(np.repeat(np.arange(n_j), n_q), n_s)),
+        "quantity": names_at(report.quantities, quantity),
+        "unit": names_at(tuple(UNITS[q] for q in report.quantities), quantity),
         "value": flat(report.value), "limit": flat(report.limit), "utilisation": flat(report.utilisation),
         "time": flat(report.time), "passed": flat(report.passed),
     }
-    data.update({col: [(run or {}).get(col)] * rows for col in RUN_COLUMNS})
+    data.update(run_columns(run, rows))
     return pl.DataFrame(data, schema=VERIFY_SCHEMA)
