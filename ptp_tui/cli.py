@@ -183,9 +183,9 @@ def plan(
 
 def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
     """The verification report of every trajectory against the robot's own limits (verify.py)."""
-    from ptp_tui.verify import verify_plan
+    from ptp_tui.verify import verify_plans
 
-    return [verify_plan(bot, t, config, accel, rate) for t in trajs]
+    return verify_plans(bot, trajs, config, accel, rate)
 
 
 def check_summaries(safe: list, reports: list) -> dict[str, Any]:

@@ -472,9 +472,9 @@ def plan_and_write(
 
 def verify_all(robot: Any, trajs: list, job: Job) -> list:
     """Every trajectory checked against the robot's own limits and torques (verify.py), also at the sample times."""
-    from ptp_tui.verify import verify_plan
+    from ptp_tui.verify import verify_plans
 
-    return [verify_plan(robot, t, job.config, job.accel, job.rate) for t in trajs]
+    return verify_plans(robot, trajs, job.config, job.accel, job.rate)
 
 
 _robots: dict[Path, Any] = {}

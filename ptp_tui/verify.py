@@ -15,7 +15,7 @@ kind of trajectory is verified by the same code.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields, is_dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -143,23 +143,18 @@ def verify(
     t = check_times(traj, (RATE, rate), times=times)
     state = traj.evaluate(t)
     seg = traj.segment_at(t)
-    checks: dict[str, tuple[np.ndarray, ...]] = {
-        "position": _position(state.q, *robot.position_limits),
-        "velocity": _ratio(state.qd, vel[seg]),
-        "acceleration": _ratio(state.qdd, acc[seg]),
-        "jerk": _ratio(state.qddd, jerk[seg]),
-    }
+    samples = {"velocity": (state.qd, vel), "acceleration": (state.qdd, acc), "jerk": (state.qddd, jerk)}
     checked = list(LIMITS)
     rated = _torque_limit(robot, "rated_torque")
     if rated is not None:
         tau = joint_torques(robot, state)
-        checks["torque"] = _ratio(tau, np.broadcast_to(rated, tau.shape))
+        samples["torque"] = (tau, np.broadcast_to(rated, (n_seg, rated.size)))
         checked.append("torque")
         peak = _torque_limit(robot, "peak_torque")
         if peak is not None:
-            checks["peak_torque"] = _ratio(tau, np.broadcast_to(peak, tau.shape))
+            samples["peak_torque"] = (tau, np.broadcast_to(peak, (n_seg, peak.size)))
             checked.append("peak_torque")
-    worst = {name: _worst(*arrays, t, seg, n_seg) for name, arrays in checks.items()}
+    worst = _sample_peaks(state.q, robot.position_limits, samples, t, seg, n_seg)
     worst.update(_continuity(traj, CONTINUITY_TOLERANCE, n_seg))
     checked += [*CONTINUITY, "waypoint"]
     worst["waypoint"] = _waypoints(traj, waypoint_tolerance, n_seg)
@@ -173,6 +168,34 @@ def verify_plan(
 ) -> VerifyReport:
     """Verify `traj` against `robot`'s own limits at the trajectory's waypoints (what `ptp plan` checks)."""
     return verify(traj, robot, segment_limits(robot, traj.waypoints, config, accel), rate, times=times)
+
+
+def verify_plans(
+    robot: Robot, trajs: list, config: str | None = None, accel: str = "paper", rate: float = RATE
+) -> list[VerifyReport]:
+    """`verify_plan` of every trajectory; one whose motion equals an earlier one's (two methods that plan the
+    same, as every segment does under coupled limits) takes that report, under its own method's name."""
+    reports: list[VerifyReport] = []
+    for traj in trajs:
+        same = next((r for t, r in zip(trajs, reports) if same_motion(t, traj)), None)
+        reports.append(replace(same, method=traj.method) if same else verify_plan(robot, traj, config, accel, rate))
+    return reports
+
+
+def same_motion(a: Any, b: Any) -> bool:
+    """Two trajectories equal in every field but the method's name, so every check sees the same motion."""
+    return type(a) is type(b) and is_dataclass(a) and all(
+        _equal(getattr(a, f.name), getattr(b, f.name)) for f in fields(a) if f.name != "method"
+    )
+
+
+def _equal(x: Any, y: Any) -> bool:
+    """Exact equality of plain values, arrays and dataclasses of them."""
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        return np.shape(x) == np.shape(y) and bool(np.array_equal(x, y, equal_nan=True))
+    if is_dataclass(x) and not isinstance(x, type):
+        return type(x) is type(y) and all(_equal(getattr(x, f.name), getattr(y, f.name)) for f in fields(x))
+    return bool(x == y)
 
 
 def report_summary(report: VerifyReport) -> dict[str, Any]:
@@ -240,17 +263,64 @@ def _ratio(x: np.ndarray, limit: np.ndarray) -> tuple[np.ndarray, ...]:
     return x, limit, use
 
 
-def _position(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Value, nearest bound and utilisation: 1 at a bound, above 1 beyond it (0 without bounds)."""
+def _position_use(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Utilisation of the position range: 1 at a bound, above 1 beyond it (0 without bounds)."""
     finite = np.isfinite(low) & np.isfinite(high)
     with np.errstate(invalid="ignore"):
         centre = np.where(finite, 0.5 * (low + high), 0.0)
         half = np.where(finite, 0.5 * (high - low), 1.0)
-    upper = q >= centre
-    bound = np.where(upper, high, low)
+    if finite.all():
+        return np.abs(q - centre) / half
     outside = np.maximum(q - high, low - q)
-    use = np.where(finite, np.abs(q - centre) / half, np.where(outside > 0.0, 1.0 + outside, 0.0))
-    return q, np.broadcast_to(bound, q.shape), use
+    return np.where(finite, np.abs(q - centre) / half, np.where(outside > 0.0, 1.0 + outside, 0.0))
+
+
+def _position_bound(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The bound nearest to each position: the upper one from the centre of the range up."""
+    finite = np.isfinite(low) & np.isfinite(high)
+    with np.errstate(invalid="ignore"):
+        centre = np.where(finite, 0.5 * (low + high), 0.0)
+    return np.where(q >= centre, high, low)
+
+
+def _sample_peaks(
+    q: np.ndarray,
+    bounds: tuple[np.ndarray, np.ndarray],
+    samples: dict[str, tuple[np.ndarray, np.ndarray]],
+    t: np.ndarray,
+    seg: np.ndarray,
+    n_seg: int,
+) -> dict[str, tuple[np.ndarray, ...]]:
+    """Per check, segment and joint: value, limit, utilisation and time at the first sample of highest utilisation.
+
+    `samples` maps a check to its values (n_t, n_joints) and its limit per segment, (n_seg, n_joints).
+    Samples are in time order, so a segment's samples are one block: every check of a block is scored
+    and searched at once, with the segment's own limit row (no limit per sample is built). A segment
+    without samples reports zeros against an infinite limit.
+    """
+    n_j = q.shape[1]
+    use = _position_use(q, *bounds)
+    starts = np.searchsorted(seg, np.arange(n_seg + 1), side="left").tolist()
+    best = np.full((n_seg, n_j * (1 + len(samples))), -1)
+    for k in range(n_seg):
+        first, end = starts[k], starts[k + 1]
+        if end > first:
+            scores = [use[first:end], *(_ratio(x[first:end], limit[k])[2] for x, limit in samples.values())]
+            best[k] = first + np.nan_to_num(np.concatenate(scores, axis=1), nan=np.inf).argmax(axis=0)
+    found = best[:, :n_j] >= 0  # a segment has samples for every column or for none
+    rows, cols = np.maximum(best, 0), np.arange(n_j)
+
+    def picked(value: np.ndarray, limit: np.ndarray, use: np.ndarray, at: np.ndarray) -> tuple[np.ndarray, ...]:
+        return np.where(found, value, 0.0), np.where(found, limit, np.inf), np.where(found, use, 0.0), np.where(found, t[at], 0.0)
+
+    at = rows[:, :n_j]
+    q_at = q[at, cols]
+    out = {"position": picked(q_at, _position_bound(q_at, *bounds), use[at, cols], at)}
+    for i, (name, (x, limit)) in enumerate(samples.items(), start=1):
+        at = rows[:, n_j * i : n_j * (i + 1)]
+        value = x[at, cols]
+        out[name] = picked(value, limit, _ratio(value, limit)[2], at)
+    return out
 
 
 def _worst(
@@ -277,18 +347,14 @@ def _worst(
 def _group_argmax(score: np.ndarray, seg: np.ndarray, n_seg: int) -> np.ndarray:
     """Row of the highest score per segment and joint, the earliest on ties; -1 where a segment has no rows.
 
-    `seg` is non-decreasing (rows in time order), so each segment's rows are one block.
+    `seg` is non-decreasing (rows in time order), so each segment's rows are one block, searched by one
+    argmax (the first maximum); every segment holds dozens of samples or more, so the loop is cheap.
     """
-    n_t, n_j = score.shape
-    starts = np.searchsorted(seg, np.arange(n_seg), side="left")
-    filled = starts < np.searchsorted(seg, np.arange(n_seg), side="right")
-    best = np.full((n_seg, n_j), -1)
-    if filled.any():
-        first = starts[filled]
-        peak = np.maximum.reduceat(score, first, axis=0)
-        block = np.repeat(np.arange(first.size), np.diff(np.append(first, n_t)))
-        rows = np.where(score == peak[block], np.arange(n_t)[:, None], n_t)
-        best[filled] = np.minimum.reduceat(rows, first, axis=0)
+    starts = np.searchsorted(seg, np.arange(n_seg + 1), side="left")
+    best = np.full((n_seg, score.shape[1]), -1)
+    for k, (first, end) in enumerate(zip(starts[:-1].tolist(), starts[1:].tolist())):
+        if end > first:
+            best[k] = first + score[first:end].argmax(axis=0)
     return best
 
 
