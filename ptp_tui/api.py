@@ -85,70 +85,68 @@ def plan_checked(
     return CheckedPlan(traj, report, safe)
 
 
-def segment_summary(traj: Trajectory | ContinuousTrajectory) -> list[dict[str, Any]]:
-    """Per segment: duration, max-displacement joint, operational factors and limiting joints."""
+def segment_summary(traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+    """Per segment (those at the indices `take`, default all): duration, max-displacement joint, operational
+    factors and limiting joints.
+
+    Every column is computed once over all segments, so the cost is linear in their number.
+    """
     if isinstance(traj, ContinuousTrajectory):
-        return continuous_summary(traj)
-    names = traj.joint_names
+        return continuous_summary(traj, take)
+    pick = slice(None) if take is None else take
+    names = np.array([*traj.joint_names, None], dtype=object)  # index -1: no joint
+    moving = traj.max_joint >= 0
     factors = traj.operational_factors
-    limiting = traj.limiting_joints
-    rows = []
-    for k in range(traj.n_segments):
-        moving = traj.max_joint[k] >= 0
-        active = _active_limits(traj, k) if moving else []
-        rows.append(
-            {
-                "segment": k + 1,
-                "start_time": float(traj.start_times[k]),
-                "duration": float(traj.durations[k]),
-                "max_joint": names[traj.max_joint[k]] if moving else None,
-                "displacement": float(traj.profiles.distance[k]),
-                "vsf_o": float(factors[k, 0]),
-                "asf_o": float(factors[k, 1]),
-                "jsf_o": float(factors[k, 2]),
-                "planned_velocity": float(traj.planned.velocity[k, 0]),
-                "planned_acceleration": float(traj.planned.acceleration[k, 0]),
-                "planned_jerk": float(traj.planned.jerk[k, 0]),
-                "limited_by": {q: names[limiting[k, i]] for i, q in enumerate("vaj") if q in active},
-            }
-        )
-    return rows
+    p = traj.profiles
+    active = np.stack([p.reaches_velocity, p.reaches_acceleration, np.ones(traj.n_segments, bool)], axis=1) & moving[:, None]
+    limiting = np.where(active, traj.limiting_joints, -1)
+    columns = {
+        "segment": np.arange(1, traj.n_segments + 1)[pick],
+        "start_time": traj.start_times[pick],
+        "duration": traj.durations[pick],
+        "max_joint": names[traj.max_joint[pick]],
+        "displacement": p.distance[pick],
+        "vsf_o": factors[pick, 0], "asf_o": factors[pick, 1], "jsf_o": factors[pick, 2],
+        "planned_velocity": traj.planned.velocity[pick, 0],
+        "planned_acceleration": traj.planned.acceleration[pick, 0],
+        "planned_jerk": traj.planned.jerk[pick, 0],
+    }
+    limited = [{q: j for q, j in zip("vaj", row) if j is not None} for row in names[limiting[pick]].tolist()]
+    return _rows({**columns, "limited_by": limited})
 
 
-def _active_limits(traj: Trajectory, k: int) -> list[str]:
-    """Which limits the segment's profile actually reaches: v if it cruises, a if it holds a_max, j always."""
-    active = ["j"]
-    if traj.profiles.reaches_acceleration[k]:
-        active.insert(0, "a")
-    if traj.profiles.reaches_velocity[k]:
-        active.insert(0, "v")
-    return active
+def _rows(columns: dict[str, Any]) -> list[dict[str, Any]]:
+    """One dict per row of equally long columns (arrays become plain Python numbers)."""
+    values = [c.tolist() if isinstance(c, np.ndarray) else c for c in columns.values()]
+    keys = tuple(columns)
+    return [dict(zip(keys, row)) for row in zip(*values)]
 
 
-def continuous_summary(traj: ContinuousTrajectory) -> list[dict[str, Any]]:
-    """Per segment of a continuous trajectory: its times and, per joint, how it passes the waypoint it ends on."""
+def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+    """Per segment of a continuous trajectory (those at `take`, default all): its times and, per joint, how it
+    passes the waypoint it ends on."""
     names = traj.joint_names
-    passing, deviation = traj.passing, traj.deviation
+    passing = traj.passing
+    pick = slice(None) if take is None else take
 
-    def per_joint(values: np.ndarray) -> dict[str, float]:
-        return {n: float(x) for n, x in zip(names, values)}
+    def per_joint(values: np.ndarray) -> list[dict[str, float]]:
+        return [dict(zip(names, row)) for row in values[1:][pick].tolist()]
 
-    return [
-        {
-            "segment": k + 1,
-            "start_time": float(traj.start_times[k]),
-            "duration": float(traj.durations[k]),
-            "displacement": float(np.abs(traj.displacement[k]).max(initial=0.0)),
-            "end_velocity": per_joint(passing.qd[k + 1]),
-            "end_acceleration": per_joint(passing.qdd[k + 1]),
-            "end_deviation": per_joint(deviation[k + 1]),
-        }
-        for k in range(traj.n_segments)
-    ]
+    return _rows({
+        "segment": np.arange(1, traj.n_segments + 1)[pick],
+        "start_time": traj.start_times[pick],
+        "duration": traj.durations[pick],
+        "displacement": np.abs(traj.displacement).max(axis=1, initial=0.0)[pick],
+        "end_velocity": per_joint(passing.qd),
+        "end_acceleration": per_joint(passing.qdd),
+        "end_deviation": per_joint(traj.deviation),
+    })
 
 
-def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> dict[str, Any]:
-    """The whole plan as plain data, the same as `ptp plan --json` prints."""
+def trajectory_summary(
+    traj: Trajectory | ContinuousTrajectory, source: str, take: np.ndarray | None = None
+) -> dict[str, Any]:
+    """The whole plan as plain data, the same as `ptp plan --json` prints (only the segments at `take`, if given)."""
     extra = {"blend": traj.blend} if isinstance(traj, ContinuousTrajectory) else {}
     return {
         "source": source,
@@ -156,7 +154,7 @@ def trajectory_summary(traj: Trajectory | ContinuousTrajectory, source: str) -> 
         **extra,
         "total_time": traj.total_time,
         "n_segments": traj.n_segments,
-        "segments": segment_summary(traj),
+        "segments": segment_summary(traj, take),
     }
 
 

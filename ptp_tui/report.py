@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Iterator
+
+import numpy as np
+
+LONG = 60  # a table of more segments than this shows its first HEAD and last TAIL rows (--json has all)
+HEAD, TAIL = 40, 10
 
 
 def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
@@ -15,9 +20,9 @@ def time_ratios(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         return {m: (t / times[0] if times[0] > 0 else None) for m, t in zip(methods, times)}
 
     segments = []
-    for k in range(len(base["segments"])):
+    for k, seg in enumerate(base["segments"]):
         times = [s["segments"][k]["duration"] for s in summaries]
-        segments.append({"segment": k + 1, "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
+        segments.append({"segment": seg["segment"], "times": dict(zip(methods, times)), "ratio_to_" + methods[0]: ratios(times)})
     totals = [s["total_time"] for s in summaries]
     return {"methods": methods, "segments": segments, "total": dict(zip(methods, totals)), "total_ratio": ratios(totals)}
 
@@ -27,20 +32,41 @@ def format_plan(summary: dict[str, Any], robot: str, config: str | None) -> str:
     where = f"{robot}" + (f", configuration {config}" if config else "")
     if summary["method"] == "continuous":
         return format_continuous(summary, where)
+    w = max([9, *(len(s["max_joint"] or "-") for s in summary["segments"])])
     lines = [
         f"{summary['method']} method on {where}: {summary['source']}",
-        f"{'seg':>3} {'start s':>8} {'time s':>8} {'max joint':>9} {'disp rad':>9} "
+        f"{'seg':>3} {'start s':>8} {'time s':>8} {'max joint':>{w}} {'disp rad':>9} "
         f"{'VSF_o':>6} {'ASF_o':>6} {'JSF_o':>6} {'v rad/s':>8} {'a rad/s2':>9} {'j rad/s3':>9}  limited by",
     ]
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
         lines.append(
-            f"{s['segment']:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>9} "
+            f"{s['segment']:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['max_joint'] or '-':>{w}} "
             f"{s['displacement']:>9.4f} {s['vsf_o']:>6.3f} {s['asf_o']:>6.3f} {s['jsf_o']:>6.3f} "
             f"{s['planned_velocity']:>8.3f} {s['planned_acceleration']:>9.3f} {s['planned_jerk']:>9.2f}  {limited}"
         )
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
+
+
+def shown(rows: list[Any], lines: list[str]) -> Iterator[Any]:
+    """The rows a terminal table prints: all of a short table, else the first HEAD and the last TAIL; where
+    segment numbers jump (also in rows already picked by `shown_segments`), a line in `lines` counts the rest."""
+    if len(rows) > LONG:
+        rows = rows[:HEAD] + rows[-TAIL:]
+    previous = -1
+    for row in rows:
+        if row["segment"] > previous + 1:
+            lines.append(f"... {row['segment'] - previous - 1:,} segments not shown (--json and --out hold every one) ...")
+        previous = row["segment"]
+        yield row
+
+
+def shown_segments(n_segments: int) -> np.ndarray | None:
+    """The segments a terminal table of `n_segments` prints (None: all), to summarise only those."""
+    if n_segments <= LONG:
+        return None
+    return np.r_[:HEAD, n_segments - TAIL : n_segments]
 
 
 def format_continuous(summary: dict[str, Any], where: str) -> str:
@@ -59,14 +85,14 @@ def format_continuous(summary: dict[str, Any], where: str) -> str:
         f"{'seg':>3} {'start s':>8} {'time s':>8} {'disp rad':>9}  {joints}" + ("  max dev rad" if zone else ""),
         f"{'':>31}velocity at the segment's end waypoint, rad/s",
     ]
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         deviation = f"  {max(abs(x) for x in s['end_deviation'].values()):>11.6f}" if zone else ""
         lines.append(
             f"{s['segment']:>3} {s['start_time']:>8.3f} {s['duration']:>8.4f} {s['displacement']:>9.4f}  "
             f"{cells(s['end_velocity'])}{deviation}"
         )
     lines.append(f"{'':>31}acceleration there, rad/s^2")
-    for s in summary["segments"]:
+    for s in shown(summary["segments"], lines):
         lines.append(f"{s['segment']:>3} {'':>28}{cells(s['end_acceleration'])}")
     lines.append(f"total {summary['total_time']:.4f} s over {summary['n_segments']} segments")
     return "\n".join(lines) + "\n"
@@ -86,7 +112,7 @@ def format_comparison(summaries: list[dict[str, Any]]) -> str:
         ratio = " ".join(f"{(times[m] / times[first] if times[first] > 0 else float('nan')):>20.3f}" for m in methods[1:])
         return f"{label:>5} {cells} {ratio}"
 
-    for seg in table["segments"]:
+    for seg in shown(table["segments"], lines):
         lines.append(row(str(seg["segment"]), seg["times"]))
     lines.append(row("total", table["total"]))
     return "\n".join(lines) + "\n"
