@@ -15,7 +15,7 @@ from typing import Annotated, Any, Callable, Iterator, NoReturn
 
 import typer
 
-from ptp_tui.errors import PtpError
+from ptp_tui.errors import PtpError, WriteError
 
 app = typer.Typer(
     help="Jerk-limited point-to-point trajectories for industrial robots, under joint limits.",
@@ -40,7 +40,7 @@ def guarded(code: int, action: Callable[[], Any]) -> Any:
     except (PtpError, OSError) as exc:
         if state["debug"]:
             raise
-        fail(str(exc) if isinstance(exc, PtpError) else os_message(exc), code)
+        fail(str(exc) if isinstance(exc, PtpError) else os_message(exc), 1 if isinstance(exc, WriteError) else code)
 
 
 def os_message(exc: OSError) -> str:
@@ -137,6 +137,8 @@ def plan(
     methods = check_methods(method)
     check_rate(rate)
     zone = check_blend(methods, blend, tolerance)
+    if out is not None:
+        guarded(2, lambda: refuse_own_output(waypoints, out))
     bot = guarded(2, lambda: load_robot(robot))
     points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic))
     trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
@@ -174,6 +176,12 @@ def plan(
         if reports:
             typer.echo(f"wrote {out / 'verify.parquet'}" + ("" if all(r.ok for r in reports) else " (verification FAILED)"))
     exit_if_failed(reports, str(waypoints))
+
+
+def refuse_own_output(waypoints: Path, out: Path) -> None:
+    """An input is never an output: refuse a waypoint file that is one of the tables --out would replace."""
+    if any(waypoints.resolve() == (out / f"{t}.parquet").resolve() for t in ("segments", "samples", "verify")):
+        raise PtpError(f"{waypoints}: is an output of --out {out}; an input is never overwritten, give another --out")
 
 
 def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
@@ -365,10 +373,13 @@ def batch(
     workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
     force: Annotated[bool, typer.Option("--force", help="Replan inputs even if unchanged since their last success.")] = False,
     fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first input that fails.")] = False,
+    prune: Annotated[
+        bool, typer.Option("--prune", help="Remove the output's parts of sources not in this job (each is logged first).")
+    ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")] = False,
 ) -> None:
     """Plan many waypoint files into one parquet dataset; exit 0 all ok, 1 some failed, 2 nothing run."""
-    from ptp_tui.jobs import prepare, run_batch, stamp, summary_json, summary_text
+    from ptp_tui.jobs import Stopped, prepare, run_batch, stamp, summary_json, summary_text
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
@@ -381,10 +392,21 @@ def batch(
         f"{workers} worker(s) -> {job.output}",
         err=True,
     )
-    with batch_progress(len(ready.inputs)) as report:
-        result = guarded(2, lambda: run_batch(ready, workers, force, fail_fast, report))
+    log = lambda line: print(line, file=sys.stderr, flush=True)  # noqa: E731
+    try:
+        with batch_progress(len(ready.inputs)) as report:
+            result = guarded(2, lambda: run_batch(ready, workers, force, fail_fast, report, prune, log))
+    except Stopped as exc:  # SIGTERM, SIGHUP: stopped as cleanly as Ctrl-C, exit 128 + signal
+        typer.echo(f"stopped by {signal_name(exc.signum)}", err=True)
+        raise typer.Exit(exc.exit_code) from None
     typer.echo(json.dumps(summary_json(result), indent=2) if as_json else summary_text(result), nl=as_json)
     raise typer.Exit(result.exit_code)
+
+
+def signal_name(signum: int) -> str:
+    import signal
+
+    return signal.Signals(signum).name
 
 
 def batch_job(

@@ -18,6 +18,7 @@ most the inputs it was working on.
 
 from __future__ import annotations
 
+import ctypes
 import fcntl
 import glob
 import hashlib
@@ -25,6 +26,8 @@ import json
 import math
 import os
 import re
+import signal
+import stat
 import time
 import tomllib
 from collections.abc import Callable, Iterator
@@ -36,7 +39,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from ptp_tui.errors import PtpError
+from ptp_tui.errors import PtpError, WriteError
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
 JOB_KEYS = {
@@ -46,6 +49,8 @@ JOB_KEYS = {
 TABLES = ("samples", "verify", "segments")
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
 RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: its runs rows, as JSON
+SIZES_KEY = "ptp_part_sizes"  # parquet metadata of a segments part: the byte size of the input's other parts
+MAX_RATE = 1e6  # Hz: samples 1 us apart; finer than any drive's cycle, and no motion would fit results.MAX_SAMPLE_ROWS
 LOCK = ".lock"
 CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified and written one by one
 
@@ -177,9 +182,11 @@ def _tolerance(where: Path, value: Any) -> str:
     return str(value)
 
 
-def _rate(where: Path, value: Any) -> float:
+def _rate(where: Path | str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
         raise PtpError(f"{where}: rate must be a finite number of Hz, at least 0 (0: no samples), got {value!r}")
+    if value > MAX_RATE:
+        raise PtpError(f"{where}: rate {value:g} Hz is more than {MAX_RATE:g} Hz; no input could be sampled at it")
     return float(value)
 
 
@@ -204,19 +211,46 @@ class Batch:
 
 
 def expand_inputs(job: Job) -> tuple[Input, ...]:
-    """Every file the job's globs match (none of the job's own output), sorted by source; a plain path
-    is kept even if missing."""
-    sources: set[str] = set()
+    """Every file the job's globs and paths name, each real file once however it is named (relative, absolute,
+    ./, a symlink), none inside the job's output folder, sorted by source; a plain path is kept even if missing."""
+    found: dict[str, str] = {}  # real path -> its shortest name, the source
+    inside = 0
     for pattern in job.inputs:
-        if glob.has_magic(pattern):
-            matches = glob.glob(pattern, root_dir=job.folder, recursive=True)
-            files = [job.folder / m for m in matches]
-            sources.update(m for m, f in zip(matches, files) if f.is_file() and not f.resolve().is_relative_to(job.output))
-        else:
-            sources.add(pattern)
-    if not sources:
+        magic = glob.has_magic(pattern)
+        for name in glob.glob(pattern, root_dir=job.folder, recursive=True) if magic else [pattern]:
+            path = job.folder / name
+            if magic and not os.path.exists(path) or path.is_dir() and magic:
+                continue
+            real = os.path.realpath(path)
+            if Path(real).is_relative_to(job.output):
+                if not magic:
+                    raise PtpError(f"job {job.name}: input {name} is inside the output folder {job.output}; an input is never an output")
+                inside += 1
+                continue
+            check_regular(job, name, path)
+            source = os.path.normpath(name)
+            found[real] = min(found.get(real, source), source, key=lambda s: (len(s), s))
+    if not found and inside:
+        raise PtpError(
+            f"job {job.name}: the inputs {', '.join(job.inputs)} match only files inside the output folder "
+            f"{job.output} ({inside}), and results are never inputs; keep the waypoint files outside it"
+        )
+    if not found:
         raise PtpError(f"job {job.name}: the inputs {', '.join(job.inputs)} match no files in {job.folder}")
-    return tuple(Input(s, job.folder / s, part_name(s)) for s in sorted(sources))
+    return tuple(Input(s, job.folder / s, part_name(s)) for s in sorted(found.values()))
+
+
+def check_regular(job: Job, name: str, path: Path) -> None:
+    """Refuse an input that is not a regular file (a FIFO would block the run while it holds the lock)."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return  # a missing plain path: planning it records "no such file"
+    except OSError as exc:
+        raise PtpError(f"job {job.name}: input {name}: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(mode):
+        kind = "a FIFO" if stat.S_ISFIFO(mode) else "a folder" if stat.S_ISDIR(mode) else "a device or socket"
+        raise PtpError(f"job {job.name}: input {name} is {kind}, not a regular file; give waypoint files")
 
 
 def part_name(source: str) -> str:
@@ -370,17 +404,19 @@ def run_input(batch: Batch, item: Input, force: bool, ready: Prepared | None = N
     try:
         key = content_key(batch.fingerprint, item.path.read_bytes())
         rows = plan_and_write(batch, item, key, paths, ready)
-    except Exception as exc:  # one bad input must not stop the batch: record it and go on
+    except WriteError:
+        raise  # a full disk fails every input after it: the batch stops, earlier results intact
+    except Exception as exc:  # one bad input must not stop the batch: record it, keep its earlier parts, go on
         message = error_message(exc, item.path)
-        for table in reversed(TABLES):
-            paths[table].unlink(missing_ok=True)
-        rows = tuple(
-            {**batch.run, "source": item.source, "method": m, "status": "error", "error": message, "content_hash": key}
-            for m in batch.job.methods
-        )
+        rows = tuple(error_row(batch, item, m, message, key) for m in batch.job.methods)
     failed = [r["error"] for r in rows if r["status"] == "error"]
     status = "error" if failed else "ok"
     return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start)
+
+
+def error_row(batch: Batch, item: Input, method: str, message: str, key: str | None) -> dict[str, Any]:
+    """The runs row of a method that failed on an input."""
+    return {**batch.run, "source": item.source, "method": method, "status": "error", "error": message, "content_hash": key}
 
 
 def error_message(exc: Exception, path: Path) -> str:
@@ -394,18 +430,21 @@ def error_message(exc: Exception, path: Path) -> str:
 
 def finished_rows(paths: dict[str, Path], key: str, wanted: set[str]) -> list[dict[str, Any]] | None:
     """The runs rows stored with an input's parts if every method succeeded from `key` and exactly the
-    wanted parts are there; None if the input must be planned again."""
+    wanted parts are there, whole (each footer readable and planned from `key`, each companion of the size
+    its segments part recorded); None if the input must be planned again."""
     import polars as pl
 
     if any(path.is_file() != (table in wanted) for table, path in paths.items()):
         return None
     try:
-        meta = pl.read_parquet_metadata(paths["segments"])
-    except (OSError, pl.exceptions.PolarsError):
+        metas = {table: pl.read_parquet_metadata(paths[table]) for table in wanted}
+        sizes = json.loads(metas["segments"][SIZES_KEY])
+        rows = json.loads(metas["segments"][RUNS_KEY])
+        actual = {paths[t].name: paths[t].stat().st_size for t in wanted - {"segments"}}
+    except (OSError, KeyError, ValueError, pl.exceptions.PolarsError):
         return None
-    if meta.get(HASH_KEY) != key:
+    if any(meta.get(HASH_KEY) != key for meta in metas.values()) or sizes != actual:
         return None
-    rows = json.loads(meta[RUNS_KEY])
     if any(r["status"] != "ok" for r in rows):
         return None
     return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
@@ -417,11 +456,10 @@ def plan_and_write(
     """Plan (and verify) every method on one input, write its parts together (segments renamed last),
     and return its runs rows.
 
-    A method whose verification fails is written all the same (verify.parquet says where it fails)
-    and its runs row is an error, so a rerun plans it again."""
+    A method that cannot plan the input, or whose verification fails, is an error row, so a rerun plans
+    it again; the methods that planned are written all the same (verify.parquet says where one fails)."""
     import polars as pl
 
-    from ptp_tui.api import plan_robot
     from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
     from ptp_tui.waypoints import read_waypoints
 
@@ -430,44 +468,65 @@ def plan_and_write(
     points = ready.points if ready else read_waypoints(
         item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
     )
-    zone = job_zone(item.source, job)
-    trajs, rows = [], []
+    planned: dict[str, Any] = {}
+    rows: dict[str, dict[str, Any]] = {}
+    failure: PtpError | None = None
     for method in job.methods:
-        start = time.perf_counter()
-        if ready and method in ready.trajectories:
-            traj, seconds = ready.trajectories[method], ready.seconds[method]
-        else:
-            traj = plan_robot(robot, points.positions, method, job.config, job.accel, job.blend, zone)
-            seconds = time.perf_counter() - start
-        if job.torque_safe:
-            from ptp_tui.torque_safe import torque_safe_plans
-
-            start = time.perf_counter()
-            (safe,) = torque_safe_plans(robot, [traj], job.config, job.accel, job.rate)
-            traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
-        rows.append({
+        try:
+            traj, seconds = plan_method(batch, robot, points.positions, method, ready)
+        except PtpError as exc:  # this method cannot plan the input: the others are still written
+            failure = failure or exc
+            rows[method] = error_row(batch, item, method, str(exc), key)
+            continue
+        planned[method] = traj
+        rows[method] = {
             **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
             "n_segments": traj.n_segments, "total_time": traj.total_time,
             "plan_seconds": seconds, "planned_at": datetime.now(timezone.utc),
-        })
-        trajs.append(traj)
+        }
+    if failure is not None and not planned:
+        raise failure
+    trajs = list(planned.values())
     frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source) for t in trajs])} if job.rate > 0 else {}
     reports = verify_all(robot, trajs, job) if job.verify else []
-    for row, report in zip(rows, reports):
-        row["verified"] = report.ok
+    for method, report in zip(planned, reports):
+        rows[method]["verified"] = report.ok
         if not report.ok:
             from ptp_tui.verify_text import format_violation
 
             worst = format_violation(report.violations()[0])
-            row.update(status="error", error=f"{row['method']}: verification failed: {worst}")
+            rows[method].update(status="error", error=f"{method}: verification failed: {worst}")
     if reports:
         frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
     frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
+    ordered = tuple(rows[m] for m in job.methods)
+    stored = json.dumps(list(ordered), default=datetime.isoformat)
+    write_all_atomic(
+        {paths[t]: frames[t] for t in TABLES if t in frames}, {HASH_KEY: key, RUNS_KEY: stored}, SIZES_KEY, holds_lock
+    )
     for table in set(TABLES) - set(frames):
-        paths[table].unlink(missing_ok=True)
-    stored = json.dumps([{**r, "planned_at": r["planned_at"].isoformat()} for r in rows])
-    write_all_atomic({paths[t]: frames[t] for t in TABLES if t in frames}, {HASH_KEY: key, RUNS_KEY: stored})
-    return tuple(rows)
+        paths[table].unlink(missing_ok=True)  # left by an earlier run with other parameters
+    return ordered
+
+
+def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:
+    """One method's trajectory of an input (taken from `ready` if planned together) and its planning time (s)."""
+    from ptp_tui.api import plan_robot
+
+    job = batch.job
+    start = time.perf_counter()
+    if ready and method in ready.trajectories:
+        traj, seconds = ready.trajectories[method], ready.seconds[method]
+    else:
+        traj = plan_robot(robot, positions, method, job.config, job.accel, job.blend, job_zone(batch.job.name, job))
+        seconds = time.perf_counter() - start
+    if job.torque_safe:
+        from ptp_tui.torque_safe import torque_safe_plans
+
+        start = time.perf_counter()
+        (safe,) = torque_safe_plans(robot, [traj], job.config, job.accel, job.rate)
+        traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
+    return traj, seconds
 
 
 def verify_all(robot: Any, trajs: list, job: Job) -> list:
@@ -478,6 +537,50 @@ def verify_all(robot: Any, trajs: list, job: Job) -> list:
 
 
 _robots: dict[Path, Any] = {}
+_parent: list[int] = []  # in a worker: the pid of the batch that holds the lock
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def worker_init(parent: int) -> None:
+    """In each worker: be killed when the parent dies (Linux prctl death signal), then check the parent is
+    still the one that started it (it may have died before the death signal was set)."""
+    _parent.append(parent)
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):  # not Linux: the parent check before every write still holds
+        pass
+    holds_lock()
+
+
+def holds_lock() -> None:
+    """Called before an input's files are renamed into place: a worker whose parent (the lock holder) is gone
+    exits at once, so no file is written by a process that does not hold the lock."""
+    if _parent and os.getppid() != _parent[0]:
+        os._exit(1)
+
+
+class Stopped(KeyboardInterrupt):
+    """SIGTERM or SIGHUP: the batch stops as on Ctrl-C (whole files only), and the command exits 128 + signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+        self.exit_code = 128 + signum
+
+
+@contextmanager
+def stop_on_signals() -> Iterator[None]:
+    """While a batch runs, SIGTERM and SIGHUP raise Stopped in it (as Ctrl-C raises KeyboardInterrupt)."""
+
+    def stop(signum: int, frame: Any) -> None:
+        raise Stopped(signum)
+
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 def worker_robot(folder: Path) -> Any:
@@ -498,7 +601,8 @@ class Result:
     complete: bool  # every input was run (not stopped by --fail-fast)
     seconds: float
     workers: int
-    pruned: tuple[str, ...] = ()
+    pruned: tuple[str, ...] = ()  # part files removed (--prune)
+    strays: tuple[str, ...] = ()  # part files of sources not in this job, kept
 
     def count(self, status: str) -> int:
         return sum(o.status == status for o in self.outcomes)
@@ -536,12 +640,15 @@ def locked(output: Path) -> Iterator[None]:
 
 def run_batch(
     batch: Batch, workers: int = 1, force: bool = False, fail_fast: bool = False,
-    report: Callable[[Outcome], None] = lambda outcome: None,
+    report: Callable[[Outcome], None] = lambda outcome: None, prune: bool = False,
+    log: Callable[[str], None] = lambda line: None,
 ) -> Result:
-    """Run every input (in `workers` processes), report each outcome, then write runs.parquet."""
+    """Run every input (in `workers` processes), report each outcome, then write runs.parquet. The parts of
+    sources not in the job are kept (other jobs' or earlier runs' results), removed only with `prune`
+    once every input was run, each logged before it goes."""
     output = batch.job.output
     start = time.perf_counter()
-    with locked(output):
+    with locked(output), stop_on_signals():
         remove_temporaries(output)
         if workers > 1:
             outcomes, complete = run_parallel(batch, workers, force, fail_fast, report)
@@ -549,9 +656,11 @@ def run_batch(
             outcomes, complete = run_serial(batch, force, fail_fast, report)
         order = {item.source: i for i, item in enumerate(batch.inputs)}
         outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
+        others = stray_parts(batch)
+        pruned = remove_parts(others, log) if prune and complete else ()
         write_runs(batch, outcomes)
-        pruned = prune(batch) if complete else ()
-    return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned)
+    strays = tuple(str(path) for path in others if str(path) not in pruned)
+    return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned, strays)
 
 
 def chunks(items: tuple[Input, ...] | list[Input], fail_fast: bool) -> Iterator[list[Input]]:
@@ -578,7 +687,8 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
     task; unchanged inputs are skipped here, without a round trip to a worker."""
     outcomes: list[Outcome] = []
     task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
-    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+    pool_options = {"mp_context": get_context("spawn"), "initializer": worker_init, "initargs": (os.getpid(),)}
+    with ProcessPoolExecutor(workers, **pool_options) as pool:
         pending: set[Future] = set()
         try:
             todo = []
@@ -606,14 +716,17 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
                             outcomes.append(outcome)
                             report(outcome)
                     return outcomes, len(outcomes) == len(batch.inputs)
-        except KeyboardInterrupt:  # Ctrl-C: drop the queued inputs (waiting only for those being planned)
+        except BaseException:  # Ctrl-C, SIGTERM, a full disk: drop the queued inputs (waiting for those being planned)
             pool.shutdown(cancel_futures=True)  # here, not on leaving `with`, which would plan every queued one
             raise
     return outcomes, True
 
 
 def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
-    """runs.parquet: one row per input and method of this run, with the job's parameters."""
+    """runs.parquet: one row per input and method of this run, with the job's parameters, then the earlier
+    rows of sources not in this job whose parts are still in the folder."""
+    import polars as pl
+
     from ptp_tui.results import runs_frame, write_atomic
 
     job = batch.job
@@ -621,11 +734,30 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
         "job": job.name, "blend": job.blend, "tolerance": job.tolerance, "rate": job.rate, "verify": job.verify,
         "degrees": job.degrees, "torque_safe": job.torque_safe,
     }
-    rows = [{**row, **params} for o in outcomes for row in o.rows]
+    rows = runs_frame([{**row, **params} for o in outcomes for row in o.rows])
+    write_atomic(pl.concat([rows, earlier_runs(batch, rows.schema)]), job.output / "runs.parquet")
+
+
+def earlier_runs(batch: Batch, schema: Any) -> Any:
+    """The previous runs.parquet's rows of sources not among this job's inputs whose segments part is still
+    there (empty if there is none, or it is not a runs table)."""
+    import polars as pl
+
+    path = batch.job.output / "runs.parquet"
+    mine = [item.source for item in batch.inputs]
     try:
-        write_atomic(runs_frame(rows), job.output / "runs.parquet")
-    except OSError as exc:
-        raise PtpError(f"{job.output}: cannot write runs.parquet: {exc.strerror or exc}") from None
+        old = pl.read_parquet(path).select(list(schema)).cast(dict(schema)) if path.is_file() else None
+    except (OSError, pl.exceptions.PolarsError):
+        old = None
+    if old is None:
+        return pl.DataFrame(schema=schema)
+    kept = [s for s in old["source"].unique().to_list() if s not in mine and there(batch, s)]
+    return old.filter(pl.col("source").is_in(kept)).sort("source", maintain_order=True)
+
+
+def there(batch: Batch, source: str | None) -> bool:
+    """Whether a source's segments part is in the output folder."""
+    return source is not None and (batch.job.output / f"segments-{part_name(source)}.parquet").is_file()
 
 
 def remove_temporaries(output: Path) -> None:
@@ -634,16 +766,21 @@ def remove_temporaries(output: Path) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def prune(batch: Batch) -> tuple[str, ...]:
-    """Remove the parts of sources no longer among the job's inputs, so the dataset matches runs.parquet."""
+def stray_parts(batch: Batch) -> list[Path]:
+    """The part files of sources not among the job's inputs: another job's, or of inputs that are gone."""
     keep = {item.part for item in batch.inputs}
-    removed = []
-    for table in TABLES:
-        for path in sorted(batch.job.output.glob(f"{table}-*.parquet")):
-            if path.stem.removeprefix(f"{table}-") not in keep:
-                path.unlink()
-                removed.append(str(path))
-    return tuple(removed)
+    return [
+        path for table in TABLES for path in sorted(batch.job.output.glob(f"{table}-*.parquet"))
+        if path.stem.removeprefix(f"{table}-") not in keep
+    ]
+
+
+def remove_parts(paths: list[Path], log: Callable[[str], None]) -> tuple[str, ...]:
+    """Remove part files (--prune), logging each before it goes."""
+    for path in paths:
+        log(f"{stamp()} removing {path}")
+        path.unlink(missing_ok=True)
+    return tuple(str(path) for path in paths)
 
 
 def log_line(outcome: Outcome) -> str:
@@ -669,8 +806,11 @@ def summary_text(result: Result) -> str:
     if not_run:
         lines.append(f"{'not run':<8} {not_run:>7}  (stopped by --fail-fast)")
     lines.append(f"{'total':<8} {total:>7}  in {result.seconds:.2f} s with {result.workers} worker(s)")
+    lines.extend(method_table(result))
     if result.pruned:
-        lines.append(f"removed {len(result.pruned)} part file(s) of sources no longer in the job")
+        lines.append(f"removed {len(result.pruned)} part file(s) of sources not in the job (--prune)")
+    if result.strays:
+        lines.append(f"kept {len(result.strays)} part file(s) of sources not in this job (--prune removes them)")
     failed = [o for o in result.outcomes if o.status == "error"]
     if failed:
         lines.append("failed inputs:")
@@ -686,8 +826,41 @@ def summary_json(result: Result) -> dict[str, Any]:
         "inputs": len(result.batch.inputs), "ok": result.count("ok"), "skipped": result.count("skipped"),
         "error": result.count("error"), "not_run": len(result.batch.inputs) - len(result.outcomes),
         "seconds": result.seconds, "exit_code": result.exit_code, "pruned": list(result.pruned),
+        "kept": list(result.strays), "by_method": method_summary(result),
         "results": [{"source": o.source, "status": o.status, "error": o.error} for o in result.outcomes],
     }
+
+
+def method_summary(result: Result) -> list[dict[str, Any]]:
+    """Per method, the inputs that passed (ok or skipped) by cycle time: fastest, slowest, total; and failures."""
+    summary = []
+    for method in result.batch.job.methods:
+        rows = [r for o in result.outcomes for r in o.rows if r["method"] == method]
+        passed = sorted((r["total_time"], r["source"]) for r in rows if r["status"] in ("ok", "skipped"))
+        summary.append({
+            "method": method, "passed": len(passed), "failed": len(rows) - len(passed),
+            "fastest": {"source": passed[0][1], "total_time": passed[0][0]} if passed else None,
+            "slowest": {"source": passed[-1][1], "total_time": passed[-1][0]} if passed else None,
+            "total_time": math.fsum(t for t, _ in passed),
+        })
+    return summary
+
+
+def method_table(result: Result) -> list[str]:
+    """The closing table's cycle times: per method, fastest and slowest input, total, and failures."""
+    lines = [f"{'method':<11} {'passed':>6} {'failed':>6} {'fastest (s)':>12} {'slowest (s)':>12} {'total (s)':>11}"]
+    for m in method_summary(result):
+        lines.append(
+            f"{m['method']:<11} {m['passed']:>6} {m['failed']:>6} {_cycle(m['fastest'])} {_cycle(m['slowest'])} "
+            f"{m['total_time']:>11.4f}"
+        )
+        if m["fastest"]:
+            lines.append(f"{'':<11} fastest {m['fastest']['source']}, slowest {m['slowest']['source']}")
+    return lines
+
+
+def _cycle(entry: dict[str, Any] | None) -> str:
+    return f"{entry['total_time']:>12.4f}" if entry else f"{'-':>12}"
 
 
 def direct_job(

@@ -7,7 +7,10 @@ from it evaluates exactly like the one that was planned, at any rate.
 
 from __future__ import annotations
 
+import json
 import os
+import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +18,7 @@ import numpy as np
 import polars as pl
 
 from ptp_tui.continuous import ContinuousTrajectory, Motions
-from ptp_tui.errors import PtpError
+from ptp_tui.errors import PtpError, WriteError
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
 from ptp_tui.robot import Robot
@@ -266,21 +269,44 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
     write_all_atomic({Path(path): frame}, metadata)
 
 
-def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None) -> None:
+def write_all_atomic(
+    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None, sizes_key: str | None = None,
+    before_rename: Callable[[], None] = lambda: None,
+) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
-    before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix."""
+    before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix.
+
+    With `sizes_key`, the last file's metadata also records the byte size of each earlier one (JSON by file
+    name), so a reader can tell its companions are whole. `before_rename` runs once all are written (a
+    worker checks there that it may still write). Any write error is a WriteError naming the file."""
     tmps = {Path(path): Path(path).with_name(f".{Path(path).name}.{os.getpid()}.tmp") for path in frames}
+    sizes: dict[str, int] = {}
+    path = next(iter(tmps), Path("."))
     try:
-        for frame, tmp in zip(frames.values(), tmps.values()):
+        for path, frame in frames.items():
+            tmp = tmps[Path(path)]
             tmp.parent.mkdir(parents=True, exist_ok=True)
-            frame.write_parquet(tmp, metadata=metadata)
+            extra = {sizes_key: json.dumps(sizes)} if sizes_key and len(sizes) == len(frames) - 1 else {}
+            frame.write_parquet(tmp, metadata={**(metadata or {}), **extra} or None)
             with open(tmp, "rb") as handle:
                 os.fsync(handle.fileno())
+            sizes[Path(path).name] = tmp.stat().st_size
+        before_rename()
         for path, tmp in tmps.items():
             os.replace(tmp, path)
+    except (OSError, pl.exceptions.PolarsError) as exc:
+        raise WriteError(f"cannot write results: {path}: {write_reason(exc)}") from None
     finally:
         for tmp in tmps.values():
             tmp.unlink(missing_ok=True)
+
+
+def write_reason(exc: Exception) -> str:
+    """What went wrong in a write, as the system says it ("No space left on device"), whichever library failed."""
+    if isinstance(exc, OSError):
+        return exc.strerror or str(exc)
+    code = re.search(r"os error (\d+)", str(exc))
+    return os.strerror(int(code.group(1))) if code else str(exc).splitlines()[0]
 
 
 def write_plan(
@@ -296,12 +322,13 @@ def write_plan(
         "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
-        write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
-        for name, frame in frames.items():
-            if frame is None:
-                (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+        out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
+        raise WriteError(f"cannot write results: {out}: {write_reason(exc)}") from None
+    write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
+    for name, frame in frames.items():
+        if frame is None:
+            (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
@@ -309,11 +336,8 @@ def write_rechecks(results: list, out_dir: Path) -> None:
     parts: dict[str, list] = {}
     for r in results:
         parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
-    try:
-        for part, frames in parts.items():
-            write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
-    except OSError as exc:
-        raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
+    for part, frames in parts.items():
+        write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
 
 
 # Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.

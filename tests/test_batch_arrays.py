@@ -106,4 +106,4 @@ def test_an_input_beyond_the_planners_range_makes_the_chunk_plan_alone(tmp_path,
     result = run_batch(batch_of(tmp_path / "in"))
     assert result.count("error") == len(files)
     assert all("beyond 1e-03 rad" in o.error for o in result.outcomes)
-    assert calls == ["proposed"] * len(files)  # each input planned alone; its first method fails it
+    assert calls == ["proposed", "reference"] * len(files)  # each input planned alone, every method tried

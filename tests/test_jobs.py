@@ -267,12 +267,16 @@ def test_a_continuous_zone_job_reads_back_as_planned(tmp_path):
     assert [o.status for o in run(job).outcomes] == ["skipped", "skipped"]
 
 
-def test_a_source_that_left_the_job_is_pruned(tmp_path):
+def test_a_source_that_left_the_job_is_kept_until_pruned(tmp_path):
     paths = write_inputs(tmp_path / "inputs", 3)
     run(read_job(job_file(tmp_path)))
     paths[0].unlink()
-    result = run(read_job(job_file(tmp_path)))
-    assert len(result.pruned) == 3  # its segments, samples and verify parts
+    kept = run(read_job(job_file(tmp_path)))
+    assert len(kept.strays) == 3 and not kept.pruned  # its segments, samples and verify parts
+    assert set(pl.read_parquet(tmp_path / "out" / "runs.parquet")["source"]) == {f"inputs/wp_0{k}.csv" for k in range(3)}
+    logged = []
+    result = run(read_job(job_file(tmp_path)), prune=True, log=logged.append)
+    assert len(result.pruned) == 3 and len(logged) == 3 and all("removing" in line for line in logged)
     assert set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["source"]) == {"inputs/wp_01.csv", "inputs/wp_02.csv"}
 
 

@@ -338,7 +338,7 @@ def test_output_folder_that_is_a_file(tmp_path):
 def test_output_folder_that_cannot_be_created(tmp_path):
     (tmp_path / "file").write_text("")
     out = tmp_path / "file" / "out"
-    refused(ptp("plan", BAD / "good_paper6.csv", "-r", "paper6", "-o", out), 1, "cannot write results: Not a directory")
+    refused(ptp("plan", BAD / "good_paper6.csv", "-r", "paper6", "-o", out), 1, f"cannot write results: {out}: Not a directory")
 
 
 FULL_DISK = """
@@ -362,7 +362,7 @@ def test_full_disk_keeps_the_earlier_results_and_leaves_no_partial_file(tmp_path
     assert first.returncode == 0, first.stderr
     before = digests(out)
     proc = ptp("plan", ROOT / "jobs" / "table6.csv", "-r", "paper6", "-o", out, prefix=FULL_DISK)
-    refused(proc, 1, f"{out}: cannot write results: No space left on device")
+    refused(proc, 1, f"cannot write results: {out / 'samples.parquet'}: No space left on device")
     assert digests(out) == before  # the old segments, samples and verify tables, whole and unchanged
 
 
