@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import polars as pl
 
+from ptp_tui.consistency import check_columns, check_owned, check_runs, check_samples, check_verify, read_samples, read_verify
 from ptp_tui.errors import PtpError
 from ptp_tui.results import trajectory_from_segments
 from ptp_tui.robot import Robot, load_robot
@@ -53,15 +54,24 @@ def recheck(out_dir: Path, robot: str | None = None) -> list[Recheck]:
     files = sorted(out_dir.glob("segments*.parquet"))
     if not files:
         raise PtpError(f"{out_dir}: no segments*.parquet; `ptp verify` reads a folder `ptp plan --out` or `ptp batch` wrote")
+    check_runs(out_dir)
     robots: dict[tuple, Robot] = {}
     return [r for f in files for r in _recheck_part(out_dir, f.name[len("segments"):-len(".parquet")], robot, robots)]
 
 
 def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tuple, Robot]) -> list[Recheck]:
-    """The trajectories of one segments part, with the samples of the same part."""
-    segments = _read(out_dir / f"segments{part}.parquet")
-    samples_path = out_dir / f"samples{part}.parquet"
-    samples = _read(samples_path) if samples_path.is_file() else None
+    """The trajectories of one segments part, with the samples and verification of the same part, each
+    checked complete and of exactly these trajectories."""
+    segments_path = out_dir / f"segments{part}.parquet"
+    segments = _read(segments_path)
+    samples_path, verify_path = out_dir / f"samples{part}.parquet", out_dir / f"verify{part}.parquet"
+    samples = read_samples(samples_path) if samples_path.is_file() else None
+    verified = read_verify(verify_path) if verify_path.is_file() else None
+    check_columns(segments, {"source": pl.String, "method": pl.String}, segments_path)
+    held = set(segments.select("source", "method").unique().iter_rows())
+    for table, path in ((samples, samples_path), (verified, verify_path)):
+        if table is not None:
+            check_owned(table, held, path, segments_path)
     results = []
     for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
         run = frame.row(0, named=True)
@@ -75,7 +85,12 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
                 f"{out_dir / f'segments{part}.parquet'}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
                 f"robot {bot.name} has {', '.join(bot.joint_names)}"
             )
-        written = None if samples is None else samples.filter((pl.col("source") == source) & (pl.col("method") == method))
+        mine = (pl.col("source") == source) & (pl.col("method") == method)
+        written = None if samples is None else samples.filter(mine)
+        if written is not None:
+            check_samples(written, traj, str(source), str(method), samples_path)
+        if verified is not None:
+            check_verify(verified.filter(mine), traj, str(source), str(method), verify_path)
         times = None if written is None else np.unique(written["t"].to_numpy())
         accel = run.get("accel") or "paper"
         config = run.get("config") if not bot.has_dynamics else None

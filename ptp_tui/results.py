@@ -10,7 +10,9 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Callable
+import signal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -281,7 +283,7 @@ def write_all_atomic(
     worker checks there that it may still write). Any write error is a WriteError naming the file."""
     tmps = {Path(path): Path(path).with_name(f".{Path(path).name}.{os.getpid()}.tmp") for path in frames}
     sizes: dict[str, int] = {}
-    path = next(iter(tmps), Path("."))
+    path, tmp = next(iter(tmps), Path(".")), None
     try:
         for path, frame in frames.items():
             tmp = tmps[Path(path)]
@@ -292,21 +294,44 @@ def write_all_atomic(
                 os.fsync(handle.fileno())
             sizes[Path(path).name] = tmp.stat().st_size
         before_rename()
-        for path, tmp in tmps.items():
-            os.replace(tmp, path)
+        with signals_held():
+            for path, tmp in tmps.items():
+                os.replace(tmp, path)
     except (OSError, pl.exceptions.PolarsError) as exc:
-        raise WriteError(f"cannot write results: {path}: {write_reason(exc)}") from None
+        raise WriteError(f"cannot write results: {path}: {write_reason(exc, tmp)}") from None
     finally:
         for tmp in tmps.values():
             tmp.unlink(missing_ok=True)
 
 
-def write_reason(exc: Exception) -> str:
-    """What went wrong in a write, as the system says it ("No space left on device"), whichever library failed."""
+@contextmanager
+def signals_held() -> Iterator[None]:
+    """Ctrl-C, SIGTERM and SIGHUP wait while files are renamed into place: an input's parts appear together."""
+    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def write_reason(exc: Exception, tmp: Path | None = None) -> str:
+    """What went wrong in a write, as the system says it ("No space left on device"), whichever library failed.
+    A library error that hides the system's reason is asked again by a one-byte write to the doomed `tmp`."""
     if isinstance(exc, OSError):
         return exc.strerror or str(exc)
-    code = re.search(r"os error (\d+)", str(exc))
-    return os.strerror(int(code.group(1))) if code else str(exc).splitlines()[0]
+    code = re.search(r"os error (\d+)|\[Errno (\d+)\]", str(exc))
+    if code:
+        return os.strerror(int(code.group(1) or code.group(2)))
+    try:
+        if tmp is not None:
+            with open(tmp, "ab") as handle:
+                handle.write(b"\0" * 65536)
+                handle.flush()
+                os.fsync(handle.fileno())
+    except OSError as probe:
+        return probe.strerror or str(probe)
+    return str(exc).splitlines()[0]
 
 
 def write_plan(
