@@ -124,7 +124,7 @@ def check_runs(out_dir: Path) -> None:
     for row in done.iter_rows(named=True):
         paths = table_paths(out_dir, part_name(row["source"]))
         wanted = {"segments"} | ({"samples"} if (row.get("rate") or 0) > 0 else set()) | ({"verify"} if row.get("verify") else set())
-        for table in sorted(wanted):
+        for table in [t for t in ("segments", "samples", "verify") if t in wanted]:
             if not paths[table].is_file():
                 raise PtpError(
                     f"{path}: lists {row['source']} ({row['method']}) as {row['status']}, but its {table} part "
