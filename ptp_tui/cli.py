@@ -371,6 +371,12 @@ def batch(
         bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
     ] = False,
     workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
+    executor: Annotated[
+        str, typer.Option("--executor", help="local (this machine's processes) or dask (a Dask cluster).")
+    ] = "local",
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="Dask scheduler address, tcp://HOST:8786. [default: a local cluster]")
+    ] = None,
     force: Annotated[bool, typer.Option("--force", help="Replan inputs even if unchanged since their last success.")] = False,
     fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first input that fails.")] = False,
     prune: Annotated[
@@ -383,6 +389,8 @@ def batch(
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
+    if executor not in ("local", "dask") or scheduler is not None and executor != "dask":
+        fail(f"--executor must be local or dask (got {executor!r}); --scheduler needs --executor dask", 2)
     zone = (blend, tolerance)
     options = (zone, rate, degrees, verify, torque_safe, out)
     job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))
@@ -395,7 +403,7 @@ def batch(
     log = lambda line: print(line, file=sys.stderr, flush=True)  # noqa: E731
     try:
         with batch_progress(len(ready.inputs)) as report:
-            result = guarded(2, lambda: run_batch(ready, workers, force, fail_fast, report, prune, log))
+            result = guarded(2, lambda: run_batch(ready, workers, force, fail_fast, report, prune, log, scheduler, executor))
     except Stopped as exc:  # SIGTERM, SIGHUP: stopped as cleanly as Ctrl-C, exit 128 + signal
         typer.echo(f"stopped by {signal_name(exc.signum)}", err=True)
         raise typer.Exit(exc.exit_code) from None

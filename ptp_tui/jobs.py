@@ -545,11 +545,16 @@ def worker_init(parent: int) -> None:
     """In each worker: be killed when the parent dies (Linux prctl death signal), then check the parent is
     still the one that started it (it may have died before the death signal was set)."""
     _parent.append(parent)
+    die_with_parent()
+    holds_lock()
+
+
+def die_with_parent() -> None:
+    """Ask the kernel to SIGKILL this process when its parent dies (Linux prctl; elsewhere nothing)."""
     try:
         ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
     except (OSError, AttributeError):  # not Linux: the parent check before every write still holds
         pass
-    holds_lock()
 
 
 def holds_lock() -> None:
@@ -641,16 +646,21 @@ def locked(output: Path) -> Iterator[None]:
 def run_batch(
     batch: Batch, workers: int = 1, force: bool = False, fail_fast: bool = False,
     report: Callable[[Outcome], None] = lambda outcome: None, prune: bool = False,
-    log: Callable[[str], None] = lambda line: None,
+    log: Callable[[str], None] = lambda line: None, scheduler: str | None = None, executor: str = "local",
 ) -> Result:
     """Run every input (in `workers` processes), report each outcome, then write runs.parquet. The parts of
     sources not in the job are kept (other jobs' or earlier runs' results), removed only with `prune`
-    once every input was run, each logged before it goes."""
+    once every input was run, each logged before it goes. With the dask executor, the chunks run on a Dask
+    cluster (`scheduler`'s, or a local one of `workers` processes) and this process keeps the lock and runs."""
     output = batch.job.output
     start = time.perf_counter()
     with locked(output), stop_on_signals():
         remove_temporaries(output)
-        if workers > 1:
+        if executor == "dask":
+            from ptp_tui.dask_run import run_dask
+
+            outcomes, complete = run_dask(batch, scheduler, workers, force, fail_fast, report)
+        elif workers > 1:
             outcomes, complete = run_parallel(batch, workers, force, fail_fast, report)
         else:
             outcomes, complete = run_serial(batch, force, fail_fast, report)
@@ -659,6 +669,7 @@ def run_batch(
         others = stray_parts(batch)
         pruned = remove_parts(others, log) if prune and complete else ()
         write_runs(batch, outcomes)
+        remove_temporaries(output)  # of a worker that died mid-write (its input ran again elsewhere)
     strays = tuple(str(path) for path in others if str(path) not in pruned)
     return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned, strays)
 
@@ -685,20 +696,12 @@ def run_serial(batch: Batch, force: bool, fail_fast: bool, report: Callable) -> 
 def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
     """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks), a chunk per
     task; unchanged inputs are skipped here, without a round trip to a worker."""
-    outcomes: list[Outcome] = []
     task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
     pool_options = {"mp_context": get_context("spawn"), "initializer": worker_init, "initargs": (os.getpid(),)}
     with ProcessPoolExecutor(workers, **pool_options) as pool:
         pending: set[Future] = set()
         try:
-            todo = []
-            for item in batch.inputs:
-                outcome = None if force else skipped(batch, item)
-                if outcome is None:
-                    todo.append(item)
-                else:
-                    outcomes.append(outcome)
-                    report(outcome)
+            todo, outcomes = split_skipped(batch, force, report)
             # checked just now: plan them
             pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}
             while pending:
@@ -720,6 +723,19 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
             pool.shutdown(cancel_futures=True)  # here, not on leaving `with`, which would plan every queued one
             raise
     return outcomes, True
+
+
+def split_skipped(batch: Batch, force: bool, report: Callable) -> tuple[list[Input], list[Outcome]]:
+    """The inputs to plan, and the outcomes (reported) of those unchanged since their last success."""
+    todo, outcomes = [], []
+    for item in batch.inputs:
+        outcome = None if force else skipped(batch, item)
+        if outcome is None:
+            todo.append(item)
+        else:
+            outcomes.append(outcome)
+            report(outcome)
+    return todo, outcomes
 
 
 def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:

@@ -1,0 +1,66 @@
+"""`ptp batch --executor dask`: a job's chunks as tasks on a Dask distributed cluster.
+
+The submitting process holds the output folder's lock, decides what is skipped, and writes
+runs.parquet; the workers plan and write each input's parts atomically into the output folder,
+which they must share (NFS, a cluster's scratch). A task whose worker dies is run again on
+another, and its temporary files are removed when the run ends, so the dataset is the one the
+local executor writes.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import replace
+
+from ptp_tui.errors import PtpError
+from ptp_tui.jobs import Batch, Outcome, chunks, die_with_parent, run_chunk, split_skipped
+
+
+def run_dask(
+    batch: Batch, scheduler: str | None, workers: int, force: bool, fail_fast: bool, report: Callable[[Outcome], None]
+) -> tuple[list[Outcome], bool]:
+    """Every input not skipped, a chunk per task, on the cluster at `scheduler` (or a LocalCluster of `workers`
+    single-threaded processes); outcomes reported as they finish. Ctrl-C or SIGTERM cancels the cluster's tasks."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise PtpError("--executor dask needs the distributed package: pip install 'ptp_tui[dask]'") from None
+    task = replace(batch, inputs=())
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
+    try:
+        client = Client(cluster or scheduler, timeout="20s")
+    except OSError as exc:
+        raise PtpError(f"--scheduler {scheduler}: cannot reach the Dask scheduler: {exc}") from None
+    with client:
+        if cluster is not None:  # its nannies and workers die with this process, so none writes without the lock
+            from distributed.diagnostics.plugin import NannyPlugin, WorkerPlugin
+
+            client.register_plugin(type("DieWithNanny", (WorkerPlugin,), {"setup": lambda self, worker: die_with_parent()})())
+            client.register_plugin(type("DieWithBatch", (NannyPlugin,), {"setup": lambda self, nanny: die_with_parent()})())
+        todo, outcomes = split_skipped(batch, force, report)
+        futures = [client.submit(run_chunk, task, items, True, pure=False) for items in chunks(todo, fail_fast)]
+        try:
+            for future in as_completed(futures):
+                collect(future.result(), outcomes, report)
+                if fail_fast and any(o.status == "error" for o in outcomes):
+                    client.cancel(futures)
+                    return outcomes, len(outcomes) == len(batch.inputs)
+        except BaseException:  # Ctrl-C, SIGTERM, a full disk: the queued tasks are cancelled on the cluster
+            client.cancel(futures)
+            raise
+        finally:
+            if cluster is not None:
+                cluster.close()
+    return outcomes, True
+
+
+def collect(done: list[Outcome], outcomes: list[Outcome], report: Callable[[Outcome], None]) -> None:
+    """Add and report a finished chunk's outcomes."""
+    for outcome in done:
+        outcomes.append(outcome)
+        report(outcome)
