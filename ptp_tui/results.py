@@ -8,15 +8,16 @@ from it evaluates exactly like the one that was planned, at any rate.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import polars as pl
 
-from ptp_tui.atomic import replace_all
+from ptp_tui.atomic import replace_all, write_reason
 from ptp_tui.continuous import ContinuousTrajectory, Motions
-from ptp_tui.errors import PtpError
+from ptp_tui.errors import PtpError, WriteError
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
 from ptp_tui.robot import Robot
@@ -321,14 +322,28 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
     write_all_atomic({Path(path): frame}, metadata)
 
 
-def write_all_atomic(frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None) -> None:
+def write_all_atomic(
+    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None, sizes_key: str | None = None,
+    before_rename: Callable[[], None] = lambda: None,
+) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
     before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix.
-    Every file carries the project version and its columns' units in its metadata, beside `metadata`."""
-    replace_all({
-        Path(path): (lambda tmp, f=frame: f.write_parquet(tmp, metadata={**table_metadata(f), **(metadata or {})}))
-        for path, frame in frames.items()
-    })
+
+    With `sizes_key`, the last file's metadata also records the byte size of each earlier one (JSON by file
+    name), so a reader can tell its companions are whole. `before_rename` runs once all are written (a
+    worker checks there that it may still write). Every file carries the project version and its columns'
+    units in its metadata, beside `metadata`. Any write error is a WriteError naming the file."""
+    sizes: dict[str, int] = {}
+    last = Path(list(frames)[-1]) if frames else None
+
+    def writer(path: Path, frame: pl.DataFrame) -> Callable[[Path], None]:
+        def write(tmp: Path) -> None:
+            extra = {sizes_key: json.dumps(sizes)} if sizes_key and path == last else {}
+            frame.write_parquet(tmp, metadata={**table_metadata(frame), **(metadata or {}), **extra})
+            sizes[path.name] = tmp.stat().st_size
+        return write
+
+    replace_all({Path(p): writer(Path(p), f) for p, f in frames.items()}, before_rename, (OSError, pl.exceptions.PolarsError))
 
 
 def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
@@ -338,6 +353,7 @@ def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
 
     units = {c: COLUMN_UNITS[c] for c in frame.columns if c in COLUMN_UNITS}
     return {"ptp_version": __version__, "ptp_units": json.dumps(units), "ptp_segments": SEGMENT_NUMBERING}
+
 
 
 
@@ -356,12 +372,13 @@ def write_plan(
         "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
-        write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
-        for name, frame in frames.items():
-            if frame is None:
-                (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+        out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise PtpError(f"{out}: cannot write results: {exc.strerror or exc}") from None
+        raise WriteError(f"cannot write results: {out}: {write_reason(exc)}") from None
+    write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
+    for name, frame in frames.items():
+        if frame is None:
+            (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
@@ -369,11 +386,8 @@ def write_rechecks(results: list, out_dir: Path) -> None:
     parts: dict[str, list] = {}
     for r in results:
         parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
-    try:
-        for part, frames in parts.items():
-            write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
-    except OSError as exc:
-        raise PtpError(f"{out_dir}: cannot write verify.parquet: {exc.strerror or exc}") from None
+    for part, frames in parts.items():
+        write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
 
 
 # Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
