@@ -8,6 +8,7 @@ import re
 import select
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import typer
@@ -101,6 +102,22 @@ def test_shell_completion_is_offered_and_completes_the_allowed_values():
     assert ptp(env=complete).stdout.split() == list(names.METHOD_NAMES)
     complete.update(COMP_WORDS="ptp batch --accel c", COMP_CWORD="3")
     assert ptp(env=complete).stdout.split() == ["coupled"]
+
+
+def test_install_completion_sets_up_bash_to_complete_ptp(tmp_path):
+    """--install-completion in a fresh HOME, then bash sourcing what it installed completes --accel."""
+    home = {"HOME": str(tmp_path), "SHELL": "/bin/bash"}
+    proc = ptp("--install-completion", "bash", env=home)
+    assert proc.returncode == 0 and "completion installed" in proc.stdout
+    script = tmp_path / ".bash_completions" / "ptp.sh"
+    assert f"source '{script}'" in (tmp_path / ".bashrc").read_text()
+    venv_bin = str(Path(sys.executable).parent)
+    words = 'COMP_WORDS=(ptp plan x.csv --accel ""); COMP_CWORD=4; _ptp_completion ptp; echo "${COMPREPLY[@]}"'
+    bash = subprocess.run(
+        ["bash", "-c", f"source '{script}'; {words}"], capture_output=True, text=True, timeout=60,
+        env={**os.environ, **home, "PATH": f"{venv_bin}:{os.environ['PATH']}"},
+    )
+    assert bash.stdout.split() == list(names.ACCEL_NAMES), bash.stderr
 
 
 # ---- allowed values in --help ----------------------------------------------------------------------
