@@ -38,7 +38,26 @@ class PtpGroup(TyperGroup):
     def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
         head = args[: args.index("--")] if "--" in args else args
         state["debug"] = "--debug" in head
-        return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
+        with one_line_usage_errors(ctx):
+            return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
+
+    def invoke(self, ctx: Any) -> Any:
+        with one_line_usage_errors(ctx):  # the command's own flags are parsed here
+            return super().invoke(ctx)
+
+
+UsageError = typer.BadParameter.__base__  # click's UsageError: typer exports only this subclass of it
+
+
+@contextlib.contextmanager
+def one_line_usage_errors(ctx: Any) -> Iterator[None]:
+    """Show typer's usage errors (a flag it cannot parse, a missing option) as one error line, exit 2,
+    instead of its usage line, hint and message."""
+    try:
+        yield
+    except UsageError as exc:
+        where = exc.ctx.command_path if exc.ctx is not None else f"{ctx.command_path} {ctx.invoked_subcommand or ''}"
+        fail(f"{exc.format_message().rstrip('.')} (see {where.strip()} -h)", 2)
 
 
 app = typer.Typer(

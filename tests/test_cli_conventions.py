@@ -176,6 +176,31 @@ def test_a_good_plan_is_unchanged_by_debug():
     assert runner.invoke(app, [*args, "--debug"]).output == runner.invoke(app, args).output
 
 
+# ---- usage errors: one line ----------------------------------------------------------------------------
+
+USAGE_ERRORS = {
+    "not a number": (["--rate", "abc"], "error: Invalid value for '--rate': Input should be a valid number, "
+                     "unable to parse string as a number (see ptp plan -h)"),
+    "unknown flag": (["--bogus"], "error: No such option: --bogus"),
+    "missing robot": (["-r"], "error: Option '-r' requires an argument (see ptp plan -h)"),
+}
+
+
+@pytest.mark.parametrize("args,line", USAGE_ERRORS.values(), ids=list(USAGE_ERRORS))
+def test_a_usage_error_is_one_line(tmp_path, args, line):
+    proc = ptp("plan", BAD / "good_paper6.csv", "-o", tmp_path / "out", *args)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith(line), proc.stderr
+    assert proc.stdout == "" and not (tmp_path / "out").exists()
+
+
+def test_usage_errors_of_the_group_and_through_the_runner():
+    proc = ptp("plna")
+    assert proc.returncode == 2 and proc.stderr == "error: No such command 'plna'. Did you mean 'plan'? (see ptp -h)\n"
+    result = runner.invoke(app, ["plan", str(TABLE6)])
+    assert result.exit_code == 2 and result.output == "error: Missing option '--robot' / '-r' (see root plan -h)\n"
+    assert ptp("plan", TABLE6).stderr == "error: Missing option '--robot' / '-r' (see ptp plan -h)\n"
+
+
 # ---- NO_COLOR -------------------------------------------------------------------------------------------
 
 
