@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import LIMIT_RANGE
-from ptp_tui.robot import Joint, LockedJoint, Payload, Robot, inertia_problem
+from ptp_tui.robot import LINEAR_UNITS, Joint, LockedJoint, Payload, Robot, inertia_problem
 
 REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
 PRISMATIC = {"JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"}
@@ -117,18 +117,18 @@ def urdf_joints(root: ElementTree.Element, path: Path) -> dict[str, UrdfJoint]:
     """The URDF's movable joints by name, as its <joint> elements describe them."""
     out = {}
     for joint in root.iter("joint"):
-        kind = joint.get("type", "")
+        kind, name = joint.get("type", ""), joint.get("name", "?")
         if kind not in MOVABLE:
             continue
-        name = joint.get("name", "?")
         limit = joint.find("limit")
-        value = (lambda key, default: _attribute(limit, key, path, f"joint {name}: limit {key}")
-                 if limit is not None and key in limit.attrib else default)
+        limit = ElementTree.Element("limit") if limit is None else limit
+        value = {key: _attribute(limit, key, path, f"joint {name}: limit {key}") for key in limit.attrib}
         bounded = kind != "continuous"
         mimic = joint.find("mimic")
         out[name] = UrdfJoint(
-            name, kind, value("lower", -math.inf) if bounded else -math.inf, value("upper", math.inf) if bounded else math.inf,
-            value("effort", 0.0), value("velocity", 0.0), None if mimic is None else mimic.get("joint", "?"),
+            name, kind, value.get("lower", -math.inf) if bounded else -math.inf,
+            value.get("upper", math.inf) if bounded else math.inf, value.get("effort", 0.0), value.get("velocity", 0.0),
+            None if mimic is None else mimic.get("joint", "?"),
         )
     return out
 
@@ -153,7 +153,8 @@ def check_locked(locked: tuple[LockedJoint, ...], info: dict[str, UrdfJoint], ur
 
 
 def build_model(path: Path, root: ElementTree.Element) -> pin.Model:
-    """The pinocchio model of a URDF read by `read_urdf`, its continuous joints made revolute (limits set later)."""
+    """The pinocchio model of a URDF read by `read_urdf`, its continuous joints made revolute (in `root` too;
+    their limits are set later)."""
     for joint in root.iter("joint"):
         if joint.get("type") == "continuous":
             joint.set("type", "revolute")
@@ -249,7 +250,7 @@ def _fit_joint(joint: Joint, prismatic: bool, urdf_joint: UrdfJoint, urdf: Path,
             f"{where}: joint {joint.name}: position limits {low} .. {high} (from the sheet and {urdf}) "
             "leave no range; fix position_min / position_max"
         )
-    linear = joint.max_speed_unit in ("m/s", "mm/s")
+    linear = joint.max_speed_unit in LINEAR_UNITS
     if joint.max_speed_unit and linear != prismatic:
         kind = "prismatic (give m/s or mm/s)" if prismatic else "revolute (give rad/s, deg/s or rpm)"
         raise PtpError(f"{where}: joint {joint.name}: max_speed is in {joint.max_speed_unit}, but the joint is {kind}")

@@ -3,6 +3,7 @@ from the test interpreter's site-packages, so no download), `ptp robots` and the
 folder outside the repository."""
 
 import json
+import shutil
 import site
 import subprocess
 import sys
@@ -24,7 +25,9 @@ def run(*command: object, cwd: Path | None = None) -> subprocess.CompletedProces
 def installed(tmp_path_factory):
     """A fresh venv with the wheel of this checkout installed (no editable finder, no repository on the path)."""
     root = tmp_path_factory.mktemp("wheel")
-    run(sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", root / "dist", ROOT)
+    source = root / "source"  # a copy, so the build leaves no build/ folder in the checkout
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(".*", "build", "*.egg-info", "__pycache__", "out"))
+    run(sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", root / "dist", source)
     wheel = next((root / "dist").glob("ptp_tui-*.whl"))
     venv = root / "venv"
     run(sys.executable, "-m", "venv", "--without-pip", venv)
