@@ -43,10 +43,12 @@ def find_robots() -> list[FoundRobot]:
     """Every robot folder on the search path (those holding a drive sheet), the first of each name winning."""
     found: list[FoundRobot] = []
     seen: set[str] = set()
+    roots = search_path()
+    bundled = roots[-1][0].resolve()
     searched: set[Path] = set()
-    for root, origin in search_path():
-        if not root.is_dir() or root.resolve() in searched:
-            continue  # the repository's robots/ is both ./robots and the bundled folder when run from it
+    for root, origin in roots:
+        if not root.is_dir() or root.resolve() in searched or (origin != "bundled" and root.resolve() == bundled):
+            continue  # run from the repository, its robots/ is the bundled folder: listed once, as bundled
         searched.add(root.resolve())
         for folder in sorted(p for p in root.iterdir() if (p / SHEET).is_file()):
             key = folder.name.casefold()
@@ -72,6 +74,8 @@ def resolve(robot: str | Path) -> Path:
     close = difflib.get_close_matches(str(robot).casefold(), [n.casefold() for n in names], n=3, cutoff=0.6)
     hint = f"; did you mean {' or '.join(n for n in names if n.casefold() in close)}?" if close else ""
     known = ", ".join(names) or "none"
+    absent = [str(root) for root, origin in search_path() if origin == ENV and not root.is_dir()]
+    hint += f"; ${ENV} names {', '.join(absent)}, which is not a folder" if absent else ""
     raise PtpError(
         f"robot {str(robot)!r}: no such folder, and no bundled robot of that name, nor one in ./robots or "
         f"${ENV} (found: {known}){hint}"

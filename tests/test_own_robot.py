@@ -269,3 +269,10 @@ def test_a_joint_with_neither_a_sheet_nor_a_urdf_rating_is_named(tmp_path):
         load_robot(folder)
     add_to_joint(folder, "elbow", 'max_speed = "120 deg/s"')
     assert load_robot(folder).joints[4].from_urdf == ()
+
+
+def test_a_ptp_robots_folder_that_does_not_exist_is_named_when_a_robot_is_not_found(tmp_path):
+    env = {**os.environ, "PTP_ROBOTS": os.pathsep.join([str(tmp_path / "nope"), str(tmp_path)])}
+    result = ptp("plan", "wp.csv", "-r", "mybot", cwd=tmp_path, env=env)
+    assert result.returncode == 2
+    assert result.stderr.strip().endswith(f"$PTP_ROBOTS names {tmp_path / 'nope'}, which is not a folder")
