@@ -219,10 +219,10 @@ def _joint(where: Path, index: int, raw: Any) -> Joint:
     values: dict[str, Any] = {"name": name}
     for key in ("rated_torque", "peak_torque", "motor_rated_speed", "gear_ratio", "gearbox_max_output_speed"):
         if key in raw:
-            values[key] = _number(where, label + key, raw[key], positive=True)
+            values[key] = _number(where, label + key, raw[key], positive=True, physical=True)
     for key in ("motor_inertia", "viscous_friction", "coulomb_friction"):
         if key in raw:
-            values[key] = _number(where, label + key, raw[key], low=0.0)
+            values[key] = _number(where, label + key, raw[key], low=0.0, physical=True)
     for key in ("position_min", "position_max"):
         if key in raw:
             values[key] = _number(where, label + key, raw[key])
@@ -239,7 +239,7 @@ def _joint(where: Path, index: int, raw: Any) -> Joint:
 def _speed(where: Path, what: str, value: Any) -> tuple[float, str]:
     """max_speed in SI units, from a bare number (rad/s, m/s) or text such as "180 deg/s"."""
     if not isinstance(value, str):
-        return _number(where, what, value, positive=True), ""
+        return _number(where, what, value, positive=True, physical=True), ""
     match = re.fullmatch(r"\s*(\S+)\s*(\S+)\s*", value)
     units = ", ".join(SPEED_UNITS)
     if not match or match[2] not in SPEED_UNITS:
@@ -248,7 +248,7 @@ def _speed(where: Path, what: str, value: Any) -> tuple[float, str]:
         number = float(match[1])
     except ValueError:
         raise PtpError(f"{where}: {what} {value!r}: {match[1]!r} is not a number") from None
-    return _number(where, what, number, positive=True) * SPEED_UNITS[match[2]], match[2]
+    return _number(where, what, number, positive=True, physical=True) * SPEED_UNITS[match[2]], match[2]
 
 
 def _check_drive(where: Path, joint: Joint) -> None:
@@ -300,9 +300,9 @@ def _payload(where: Path, raw: Any) -> Payload:
         raise PtpError(f"{where}: payload must be a table with mass, com, inertia")
     _no_unknown(where, "payload", raw, {"mass", "com", "inertia"})
     payload = Payload(
-        mass=_number(where, "payload.mass", raw.get("mass", 0.0), low=0.0),
-        com=_vector(where, "payload.com", raw.get("com", [0.0, 0.0, 0.0]), 3),
-        inertia=_vector(where, "payload.inertia", raw.get("inertia", [0.0] * 6), 6),
+        mass=_number(where, "payload.mass", raw.get("mass", 0.0), low=0.0, physical=True),
+        com=_vector(where, "payload.com", raw.get("com", [0.0, 0.0, 0.0]), 3, physical=True),
+        inertia=_vector(where, "payload.inertia", raw.get("inertia", [0.0] * 6), 6, physical=True),
     )
     problem = inertia_problem(payload.inertia)
     if problem:
@@ -347,11 +347,18 @@ def _table(where: Path, sheet: dict, key: str) -> dict:
 
 
 def _number(
-    where: Path, what: str, value: Any, *, positive: bool = False, low: float | None = None, below: float | None = None
+    where: Path, what: str, value: Any, *, positive: bool = False, low: float | None = None, below: float | None = None,
+    physical: bool = False,
 ) -> float:
-    """A finite float from the sheet, or an error naming the key and the rule it breaks."""
+    """A finite float from the sheet, or an error naming the key and the rule it breaks.
+
+    `physical`: a drive or payload figure, at most LIMIT_RANGE's top in size, so that the limits
+    derived from it (products, squares) stay numbers the planner computes with."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise PtpError(f"{where}: {what} must be a finite number, got {value!r}")
+    if physical and abs(value) > LIMIT_RANGE[1]:
+        raise PtpError(f"{where}: {what} = {value:g} is beyond {LIMIT_RANGE[1]:g}, the range the planner computes "
+                       "with; check its units")
     if positive and value <= 0:
         raise PtpError(f"{where}: {what} must be positive, got {value!r}")
     if low is not None and value < low:
@@ -361,7 +368,9 @@ def _number(
     return float(value)
 
 
-def _vector(where: Path, what: str, value: Any, n: int, positive: bool = False) -> np.ndarray:
+def _vector(
+    where: Path, what: str, value: Any, n: int, positive: bool = False, physical: bool = False
+) -> np.ndarray:
     if not isinstance(value, list) or len(value) != n:
         raise PtpError(f"{where}: {what} must be a list of {n} numbers, got {value!r}")
-    return np.array([_number(where, f"{what}[{i}]", x, positive=positive) for i, x in enumerate(value)])
+    return np.array([_number(where, f"{what}[{i}]", x, positive=positive, physical=physical) for i, x in enumerate(value)])

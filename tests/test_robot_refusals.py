@@ -48,11 +48,16 @@ def refused(proc: subprocess.CompletedProcess, *parts: str) -> None:
 
 DRIVE = "gear_ratio = 101.0                # harmonic drive ratio, not published by UR [A]"
 SHEETS = {
-    "gear ratio 1e308": (DRIVE, "gear_ratio = 1e308", ("joint shoulder_pan_joint", "gear_ratio", "outside [1e-10, 1e+10]")),
-    "gear ratio 1e308 with a motor": (DRIVE, "gear_ratio = 1e308\nmotor_inertia = 1e-4",
-                                      ("joint shoulder_pan_joint", "motor_inertia", "gear_ratio", "beyond 1e+10")),
+    "gear ratio 1e308": (DRIVE, "gear_ratio = 1e308", ("joint shoulder_pan_joint: gear_ratio = 1e+308 is beyond 1e+10",)),
     "motor inertia 1e300": (DRIVE, DRIVE + "\nmotor_inertia = 1e300",
-                            ("joint shoulder_pan_joint", "motor_inertia 1e+300", "gear_ratio 101")),
+                            ("joint shoulder_pan_joint: motor_inertia = 1e+300 is beyond 1e+10",)),
+    "a reflected inertia too large": (DRIVE, "gear_ratio = 1e9\nmotor_inertia = 1e-4",
+                                      ("joint shoulder_pan_joint: motor_inertia 0.0001", "gear_ratio 1e+09", "reflects 1e+14")),
+    "a motor speed too small": ("motor_rated_speed = 3030.0 ", "motor_rated_speed = 1e-9 ",
+                                ("joint shoulder_pan_joint: motor_rated_speed / gear_ratio gives a speed of 1.037e-12 rad/s",)),
+    "payload mass 1e308": ("[[joints]]", "[payload]\nmass = 1e308\n\n[[joints]]", ("payload.mass = 1e+308 is beyond 1e+10",)),
+    "payload far away": ("[[joints]]", "[payload]\nmass = 1.0\ncom = [1e200, 0.0, 0.0]\n\n[[joints]]",
+                         ("payload.com[0] = 1e+200 is beyond 1e+10",)),
     "payload negative inertia": ("[[joints]]", "[payload]\nmass = 2.0\ninertia = [-0.01, 0.01, 0.01, 0.0, 0.0, 0.0]\n\n"
                                  "[[joints]]", ("payload.inertia", "not positive semi-definite")),
     "payload impossible products": ("[[joints]]", "[payload]\nmass = 2.0\ninertia = [0.01, 0.01, 0.01, 0.02, 0.0, 0.0]"
