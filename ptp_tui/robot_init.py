@@ -35,8 +35,12 @@ home = [{home}]  # the URDF's zero pose, moved inside each joint's limits [URDF]
 
 def init_folder(urdf: Path, out: Path | None) -> Path:
     """Write OUT/robot.toml and a copy of the URDF (default OUT: robots/<the URDF's robot name>); nothing is replaced."""
+    if not urdf.is_file():
+        raise PtpError(f"{urdf}: no such URDF file")
     root = read_urdf(urdf)
     info = urdf_joints(root, urdf)
+    if not info:
+        raise PtpError(f"{urdf}: no movable joint (revolute, continuous or prismatic) to plan")
     text = urdf.read_text(encoding="utf-8")
     name = root.get("name") or urdf.stem
     folder = out if out is not None else Path("robots") / name

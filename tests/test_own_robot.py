@@ -276,3 +276,17 @@ def test_a_ptp_robots_folder_that_does_not_exist_is_named_when_a_robot_is_not_fo
     result = ptp("plan", "wp.csv", "-r", "mybot", cwd=tmp_path, env=env)
     assert result.returncode == 2
     assert result.stderr.strip().endswith(f"$PTP_ROBOTS names {tmp_path / 'nope'}, which is not a folder")
+
+
+@pytest.mark.parametrize(
+    ("urdf", "message"),
+    [(None, "nope.urdf: no such URDF file"),
+     ('<robot name="still"><link name="base"/></robot>', "still.urdf: no movable joint (revolute, continuous or")],
+)
+def test_init_refuses_a_urdf_with_nothing_to_plan(tmp_path, urdf, message):
+    path = tmp_path / ("nope.urdf" if urdf is None else "still.urdf")
+    if urdf is not None:
+        path.write_text(urdf)
+    result = ptp("robot", "init", path, "--out", tmp_path / "out")
+    assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
+    assert not (tmp_path / "out").exists()
