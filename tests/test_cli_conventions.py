@@ -8,6 +8,7 @@ import re
 import select
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import typer
@@ -103,6 +104,22 @@ def test_shell_completion_is_offered_and_completes_the_allowed_values():
     assert ptp(env=complete).stdout.split() == ["coupled"]
 
 
+def test_install_completion_sets_up_bash_to_complete_ptp(tmp_path):
+    """--install-completion in a fresh HOME, then bash sourcing what it installed completes --accel."""
+    home = {"HOME": str(tmp_path), "SHELL": "/bin/bash"}
+    proc = ptp("--install-completion", "bash", env=home)
+    assert proc.returncode == 0 and "completion installed" in proc.stdout
+    script = tmp_path / ".bash_completions" / "ptp.sh"
+    assert f"source '{script}'" in (tmp_path / ".bashrc").read_text()
+    venv_bin = str(Path(sys.executable).parent)
+    words = 'COMP_WORDS=(ptp plan x.csv --accel ""); COMP_CWORD=4; _ptp_completion ptp; echo "${COMPREPLY[@]}"'
+    bash = subprocess.run(
+        ["bash", "-c", f"source '{script}'; {words}"], capture_output=True, text=True, timeout=60,
+        env={**os.environ, **home, "PATH": f"{venv_bin}:{os.environ['PATH']}"},
+    )
+    assert bash.stdout.split() == list(names.ACCEL_NAMES), bash.stderr
+
+
 # ---- allowed values in --help ----------------------------------------------------------------------
 
 
@@ -157,6 +174,31 @@ def test_debug_after_a_double_dash_is_an_argument():
 def test_a_good_plan_is_unchanged_by_debug():
     args = ["plan", str(TABLE6), "-r", "paper6", "--no-verify"]
     assert runner.invoke(app, [*args, "--debug"]).output == runner.invoke(app, args).output
+
+
+# ---- usage errors: one line ----------------------------------------------------------------------------
+
+USAGE_ERRORS = {
+    "not a number": (["--rate", "abc"], "error: Invalid value for '--rate': Input should be a valid number, "
+                     "unable to parse string as a number (see ptp plan -h)"),
+    "unknown flag": (["--bogus"], "error: No such option: --bogus"),
+    "missing robot": (["-r"], "error: Option '-r' requires an argument (see ptp plan -h)"),
+}
+
+
+@pytest.mark.parametrize("args,line", USAGE_ERRORS.values(), ids=list(USAGE_ERRORS))
+def test_a_usage_error_is_one_line(tmp_path, args, line):
+    proc = ptp("plan", BAD / "good_paper6.csv", "-o", tmp_path / "out", *args)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith(line), proc.stderr
+    assert proc.stdout == "" and not (tmp_path / "out").exists()
+
+
+def test_usage_errors_of_the_group_and_through_the_runner():
+    proc = ptp("plna")
+    assert proc.returncode == 2 and proc.stderr == "error: No such command 'plna'. Did you mean 'plan'? (see ptp -h)\n"
+    result = runner.invoke(app, ["plan", str(TABLE6)])
+    assert result.exit_code == 2 and result.output == "error: Missing option '--robot' / '-r' (see root plan -h)\n"
+    assert ptp("plan", TABLE6).stderr == "error: Missing option '--robot' / '-r' (see ptp plan -h)\n"
 
 
 # ---- NO_COLOR -------------------------------------------------------------------------------------------
