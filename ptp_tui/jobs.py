@@ -39,6 +39,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
+from ptp_tui.atomic import signals_held
 from ptp_tui.errors import PtpError, WriteError
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
@@ -389,8 +390,10 @@ def run_chunk(batch: Batch, items: list[Input], force: bool) -> list[Outcome]:
     todo = [item for item in items if item.source not in outcomes]
     ready = plan_together(batch, todo)
     for item in todo:
+        if _stop and _stop[0].is_set():
+            break  # the batch was stopped: the rest of the chunk is planned by the next run
         outcomes[item.source] = run_input(batch, item, True, ready.get(item.source))
-    return [outcomes[item.source] for item in items]
+    return [outcomes[item.source] for item in items if item.source in outcomes]
 
 
 def run_input(batch: Batch, item: Input, force: bool, ready: Prepared | None = None) -> Outcome:
@@ -538,13 +541,19 @@ def verify_all(robot: Any, trajs: list, job: Job) -> list:
 
 _robots: dict[Path, Any] = {}
 _parent: list[int] = []  # in a worker: the pid of the batch that holds the lock
+_stop: list[Any] = []  # in a worker: the event the batch sets when it is stopped (Ctrl-C, SIGTERM, SIGHUP)
 PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
-def worker_init(parent: int) -> None:
-    """In each worker: be killed when the parent dies (Linux prctl death signal), then check the parent is
-    still the one that started it (it may have died before the death signal was set)."""
+def worker_init(parent: int, stop: Any) -> None:
+    """In each worker: ignore the signals the batch answers, be killed when the parent dies (Linux prctl death
+    signal), then check the parent is still the one that started it (it may have died before that was set)."""
     _parent.append(parent)
+    _stop.append(stop)
+    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    for signum in held:  # the batch stops its workers through `stop`; a signal here would cut an import or a write
+        signal.signal(signum, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, held)
     die_with_parent()
     holds_lock()
 
@@ -697,13 +706,15 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
     """Inputs spread over `workers` fresh processes (spawned: no inherited threads or locks), a chunk per
     task; unchanged inputs are skipped here, without a round trip to a worker."""
     task = replace(batch, inputs=())  # what a worker needs, without the list of every input to pickle each time
-    pool_options = {"mp_context": get_context("spawn"), "initializer": worker_init, "initargs": (os.getpid(),)}
+    context = get_context("spawn")
+    stop = context.Event()
+    pool_options = {"mp_context": context, "initializer": worker_init, "initargs": (os.getpid(), stop)}
     with ProcessPoolExecutor(workers, **pool_options) as pool:
         pending: set[Future] = set()
         try:
             todo, outcomes = split_skipped(batch, force, report)
-            # checked just now: plan them
-            pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}
+            with signals_held():  # workers start with Ctrl-C, SIGTERM and SIGHUP blocked: the batch answers them
+                pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
@@ -719,7 +730,8 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
                             outcomes.append(outcome)
                             report(outcome)
                     return outcomes, len(outcomes) == len(batch.inputs)
-        except BaseException:  # Ctrl-C, SIGTERM, a full disk: drop the queued inputs (waiting for those being planned)
+        except BaseException:  # Ctrl-C, SIGTERM, a full disk: drop the queued inputs, finish the ones being written
+            stop.set()
             pool.shutdown(cancel_futures=True)  # here, not on leaving `with`, which would plan every queued one
             raise
     return outcomes, True

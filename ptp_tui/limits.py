@@ -76,7 +76,7 @@ def segment_limits(
         return tabulated_limits(robot, config, n_segments)
     if config is not None:
         raise PtpError(f"robot {robot.name} derives its limits from its model; --config applies to tabulated robots")
-    return dynamic_limits(robot, np.asarray(waypoints, float), accel)
+    return dynamic_limits(robot, np.ascontiguousarray(waypoints, float), accel)  # same bits whatever the layout
 
 
 def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLimits:

@@ -211,11 +211,17 @@ def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
     numbers = [c for c in columns if SEGMENT_SCHEMA[c] == pl.Float64]
     if not frame.select(pl.all_horizontal(pl.col(numbers).is_finite().fill_null(False)).all()).item():
         raise PtpError(f"{what}: empty, NaN or infinite values; plan it again")
+    keys = [c for c in ("source", "method", "segment", "joint", "joint_index") if c in columns]
+    if frame.select(pl.any_horizontal(pl.col(keys).is_null()).any()).item():
+        raise PtpError(f"{what}: rows without their {', '.join(keys)}; plan it again")
     n_j = int(frame["joint_index"].max()) + 1
     n_s = int(frame["segment"].max())  # counted from 1 (SEGMENT_NUMBERING)
     cells = frame.select(pl.struct("segment", "joint_index").n_unique()).item()
     if frame.height != n_s * n_j or cells != n_s * n_j or frame["segment"].min() != 1 or frame["joint_index"].min() != 0:
         raise PtpError(f"{what}: {frame.height} rows, not one per segment and joint ({n_s} x {n_j}); plan it again")
+    pairs = frame.select("joint_index", "joint").unique() if "joint" in columns else None
+    if pairs is not None and (pairs.height != n_j or pairs["joint"].n_unique() != n_j):
+        raise PtpError(f"{what}: joint names that do not match joint_index one to one; plan it again")
 
 
 POINT_TO_POINT_COLUMNS = (

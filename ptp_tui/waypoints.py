@@ -56,7 +56,7 @@ def read_waypoints(
         header, rows, lines, header_line = _csv_rows(path)
         where = f"line {header_line}"
     order = _column_order(path, where, header, rows, joint_names)
-    values = rows[:, order] if rows.size else np.zeros((len(rows), len(joint_names)))
+    values = np.ascontiguousarray(rows[:, order]) if rows.size else np.zeros((len(rows), len(joint_names)))
     linear = np.array(prismatic if prismatic is not None else [False] * len(joint_names), bool)
     if degrees:
         values[:, ~linear] = np.deg2rad(values[:, ~linear])
