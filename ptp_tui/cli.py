@@ -389,8 +389,10 @@ def batch(
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
-    if executor not in ("local", "dask") or scheduler is not None and executor != "dask":
-        fail(f"--executor must be local or dask (got {executor!r}); --scheduler needs --executor dask", 2)
+    if executor not in ("local", "dask"):
+        fail(f"--executor must be local or dask (got {executor!r})", 2)
+    if scheduler is not None and executor != "dask":
+        fail("--scheduler needs --executor dask", 2)
     zone = (blend, tolerance)
     options = (zone, rate, degrees, verify, torque_safe, out)
     job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))

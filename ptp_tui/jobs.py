@@ -219,7 +219,7 @@ def expand_inputs(job: Job) -> tuple[Input, ...]:
         magic = glob.has_magic(pattern)
         for name in glob.glob(pattern, root_dir=job.folder, recursive=True) if magic else [pattern]:
             path = job.folder / name
-            if magic and not os.path.exists(path) or path.is_dir() and magic:
+            if magic and (path.is_dir() or not os.path.exists(path)):  # folders, dangling links
                 continue
             real = os.path.realpath(path)
             if Path(real).is_relative_to(job.output):
