@@ -215,3 +215,13 @@ def test_a_method_that_fails_leaves_the_methods_that_passed(tmp_path, monkeypatc
 
     assert [(m["passed"], m["failed"]) for m in summary_json(result)["by_method"]] == [(1, 0), (0, 1)]
     assert run_batch(prepare(job)).outcomes[0].rows[1]["status"] == "error"  # planned again, not skipped
+
+
+@pytest.mark.parametrize(("flags", "message"), [
+    (("--executor", "spark"), "--executor must be local or dask (got 'spark')"),
+    (("--scheduler", "tcp://nowhere:8786"), "--scheduler needs --executor dask"),
+])
+def test_bad_executor_flags_are_one_line(tmp_path, flags, message):
+    write_inputs(tmp_path, ["a.csv"])
+    one_error_line(cron("batch", "a.csv", *BATCH, *flags, cwd=tmp_path), 2, message)
+    assert not (tmp_path / "out").exists()
