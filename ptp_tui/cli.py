@@ -500,8 +500,10 @@ def batch(
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
-    if executor not in ("local", "dask") or scheduler is not None and executor != "dask":
-        fail(f"--executor must be local or dask (got {executor!r}); --scheduler needs --executor dask", 2)
+    if executor not in ("local", "dask"):
+        fail(f"--executor must be local or dask (got {executor!r})", 2)
+    if scheduler is not None and executor != "dask":
+        fail("--scheduler needs --executor dask", 2)
     zone = (blend, tolerance)
     from ptp_tui.config import from_config
 
