@@ -11,6 +11,8 @@ import numpy as np
 import polars as pl
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
@@ -204,3 +206,17 @@ def test_export_as_a_subprocess_prints_only_its_lines(paper6_plans, tmp_path):
     again = subprocess.run([sys.executable, "-m", "ptp_tui", "export", str(folder), "--out", str(tmp_path)],
                            capture_output=True, text=True, timeout=120)
     assert again.returncode == 1 and again.stderr.count("\n") == 1 and "exists; pass --force" in again.stderr
+
+
+@settings(max_examples=200)
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=6, max_size=6))
+def test_ros2_numbers_read_back_as_the_same_floats_in_yaml_and_json(row):
+    """Every finite float, the shortest text that reads back to it, with a decimal point for YAML 1.1."""
+    from ptp_tui.export.ros2 import _vectors
+    from ptp_tui.export.urscript import _vectors as ur_vectors
+
+    text = _vectors(np.array([row]))[0]
+    assert yaml.safe_load(f"[{text}]") == row and json.loads(f"[{text}]") == row
+    if max(map(abs, row)) < 1e6:  # joint positions: URScript's fixed point within 1e-15 of them
+        fixed = [float(x) for x in ur_vectors(np.array([row]))[0].split(", ")]
+        assert np.max(np.abs(np.array(fixed) - row)) <= 1e-15 * (1 + max(map(abs, row)))

@@ -73,8 +73,9 @@ def _writers(item: Written, fmt: str, rate: float | None, degrees: bool) -> list
         return [lambda tmp: frame.write_csv(tmp)]
     if fmt == "urscript":
         return [_text(urscript.program(grid, item.name, item.source, item.method))]
-    msg = ros2.message(grid, item.trajectory.joint_names)
-    return [_text(ros2.to_yaml(msg)), _text(ros2.to_yaml(msg, goal=True)), _text(ros2.to_json(msg))]
+    names = item.trajectory.joint_names
+    return [lambda tmp: ros2.write_yaml(grid, names, tmp), lambda tmp: ros2.write_yaml(grid, names, tmp, goal=True),
+            lambda tmp: ros2.write_json(grid, names, tmp)]
 
 
 def _text(text: str) -> Writer:

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
+import polars as pl
+
 from ptp_tui.errors import PtpError
 from ptp_tui.export.grid import GridSamples
 from ptp_tui.robot import Robot
@@ -28,12 +31,13 @@ def check_robot(robot: Robot, rate: float | None) -> None:
 def program(grid: GridSamples, name: str, source: str, method: str) -> str:
     """One URScript function that moves to the start, then sends one servoj per grid time and stops."""
     func = "ptp_" + re.sub(r"\W", "_", name)
-    q = grid.state.q.tolist()
+    points = _vectors(grid.state.q)
+    servo = ("  servoj([" + points + f"], 0, 0, {1 / UR_RATE:g}, {LOOKAHEAD:g}, {GAIN})").str.join("\n").item()
     lines = [
         f"def {func}():",
-        f"  # ptp export: {source} ({method}), {len(q)} points every {1 / UR_RATE:g} s, {grid.t[-1]:.6f} s; rad",
-        f"  movej({_vector(q[0])}, a={APPROACH[0]}, v={APPROACH[1]})",
-        *(f"  servoj({_vector(p)}, 0, 0, {1 / UR_RATE:g}, {LOOKAHEAD:g}, {GAIN})" for p in q),
+        f"  # ptp export: {source} ({method}), {len(points)} points every {1 / UR_RATE:g} s, {grid.t[-1]:.6f} s; rad",
+        f"  movej([{points[0]}], a={APPROACH[0]}, v={APPROACH[1]})",
+        servo,
         "  stopj(2.0)",
         "end",
         f"{func}()",
@@ -41,6 +45,8 @@ def program(grid: GridSamples, name: str, source: str, method: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _vector(values: list[float]) -> str:
-    """Fixed-point numbers (URScript has no exponent notation), 16 decimals: within 1e-16 rad of the grid."""
-    return "[" + ", ".join(f"{x:.16f}" for x in values) + "]"
+def _vectors(q: np.ndarray) -> pl.Series:
+    """Each row as "x, y, ..." in fixed point (URScript has no exponent notation) with 16 decimals: within
+    1e-15 rad of the grid."""
+    text = pl.Series(q.ravel()).cast(pl.Decimal(38, 16)).cast(pl.String)
+    return text.reshape(q.shape).arr.join(", ")
