@@ -9,6 +9,9 @@ import typer
 
 OutDirArg = Annotated[Path, typer.Argument(help="A folder written by `ptp plan --out`, `ptp batch` or the TUI.")]
 ForceOpt = Annotated[bool, typer.Option("--force", help="Replace exports written before under the same names.")]
+RobotOpt = Annotated[
+    str | None, typer.Option("--robot", "-r", help="Robot the results are for. [default: the one they record]")
+]
 
 
 def export(
@@ -20,12 +23,13 @@ def export(
     degrees: Annotated[bool, typer.Option("--degrees", help="CSV angles in degrees (prismatic joints stay in m).")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/export]")] = None,
     force: ForceOpt = False,
+    robot: RobotOpt = None,
 ) -> None:
     """Export every written trajectory on a uniform time grid (the last sample exactly at the end)."""
     from ptp_tui.cli import guarded
     from ptp_tui.export.files import plan_export, write_export
 
-    plan = guarded(2, lambda: plan_export(out_dir, fmt, rate, degrees, out))
+    plan = guarded(2, lambda: plan_export(out_dir, fmt, rate, degrees, out, robot))
     for path in guarded(1, lambda: write_export(plan, fmt, rate, degrees, force)):
         typer.echo(f"wrote {path}")
 
@@ -43,11 +47,12 @@ def plot(
     degrees: Annotated[bool, typer.Option("--degrees", help="Angles in degrees (prismatic joints stay in m).")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/plots]")] = None,
     force: ForceOpt = False,
+    robot: RobotOpt = None,
 ) -> None:
     """Plot one quantity of every written trajectory against time, limits dashed, waypoints marked (PNG and SVG)."""
     from ptp_tui.cli import guarded
     from ptp_tui.export.plot_files import plan_plots, write_plots
 
-    plan = guarded(2, lambda: plan_plots(out_dir, quantity, joint, inputs, method, out))
+    plan = guarded(2, lambda: plan_plots(out_dir, quantity, joint, inputs, method, out, robot))
     for path in guarded(1, lambda: write_plots(plan, quantity, degrees, force)):
         typer.echo(f"wrote {path}")

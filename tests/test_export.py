@@ -220,3 +220,30 @@ def test_ros2_numbers_read_back_as_the_same_floats_in_yaml_and_json(row):
     if max(map(abs, row)) < 1e6:  # joint positions: URScript's fixed point within 1e-15 of them
         fixed = [float(x) for x in ur_vectors(np.array([row]))[0].split(", ")]
         assert np.max(np.abs(np.array(fixed) - row)) <= 1e-15 * (1 + max(map(abs, row)))
+
+
+def test_a_full_disk_keeps_the_earlier_export_whole_and_leaves_no_partial_file(paper6_plans, tmp_path, monkeypatch):
+    import errno
+
+    from ptp_tui.export import ros2
+
+    folder, _, _ = paper6_plans
+    assert export(folder, "--format", "ros2", "--out", tmp_path).exit_code == 0
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+
+    def full_disk(grid, names, path):  # the third file of the first trajectory runs out of space half-way
+        path.write_text('{"header": ')
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(ros2, "write_json", full_disk)
+    result = export(folder, "--format", "ros2", "--rate", 250, "--out", tmp_path, "--force")
+    assert result.exit_code == 1 and result.output == f"error: {tmp_path}: cannot write the exports: No space left on device\n"
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before  # old files whole, no temporary left
+
+
+def test_results_without_a_recorded_robot_take_robot(tmp_path):
+    """The TUI saves results of an unknown robot without one: --robot names it (for torques, the UR check)."""
+    robot, trajs = plan_folder(tmp_path, "ur5e", UR5E, {"proposed": PLANS["proposed"]})
+    write_plan(list(trajs.values()), tmp_path, 0.0, str(UR5E))  # no run parameters
+    assert "no robot is recorded" in export(tmp_path).output
+    assert export(tmp_path, "--robot", "ur5e", "--format", "urscript").exit_code == 0

@@ -19,11 +19,11 @@ Writer = Callable[[Path], None]
 Plan = list[tuple[Written, list[Path]]]  # every trajectory and the files it goes to
 
 
-def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None) -> Plan:
+def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None, robot: str | None = None) -> Plan:
     """Read every trajectory of `out_dir` and check what the format cannot serve (robot, rate, grid size)
     before the first file is written."""
     check_options(fmt, rate, degrees)
-    written = read_written(out_dir)
+    written = read_written(out_dir, robot)
     dest = out_dir / "export" if dest is None else dest
     if dest.exists() and not dest.is_dir():
         raise PtpError(f"{dest}: exists and is not a folder; give --out a folder to write the exports in")

@@ -15,9 +15,9 @@ Plan = list[tuple[Written, list[int], list[Path]]]  # every trajectory, the join
 
 
 def plan_plots(out_dir: Path, quantity: str, joints: list[str] | None, inputs: list[str] | None,
-               methods: list[str] | None, dest: Path | None) -> Plan:
+               methods: list[str] | None, dest: Path | None, robot: str | None = None) -> Plan:
     """The trajectories of `out_dir` to plot (all, or those of `inputs` and `methods`), checked before any is drawn."""
-    written = read_written(out_dir)
+    written = read_written(out_dir, robot)
     chosen = [w for w in written if _wanted(w, inputs, methods)]
     if not chosen:
         known = ", ".join(w.name for w in written)

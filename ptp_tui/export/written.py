@@ -26,15 +26,16 @@ class Written:
     robot: Robot
 
 
-def read_written(out_dir: Path) -> list[Written]:
-    """Every (source, method) trajectory of every segments*.parquet in `out_dir`, with its recorded robot."""
+def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
+    """Every (source, method) trajectory of every segments*.parquet in `out_dir`, with its recorded robot (or
+    `robot`, a name or folder, where given)."""
     if not out_dir.is_dir():
         raise PtpError(f"{out_dir}: no such folder; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
     files = sorted(out_dir.glob("segments*.parquet"))
     if not files:
         raise PtpError(f"{out_dir}: no segments*.parquet; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
     robots: dict[tuple, Robot] = {}
-    written = [w for path in files for w in _read_part(out_dir, path, robots)]
+    written = [w for path in files for w in _read_part(out_dir, path, robot, robots)]
     names = [w.name for w in written]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
@@ -42,7 +43,7 @@ def read_written(out_dir: Path) -> list[Written]:
     return written
 
 
-def _read_part(out_dir: Path, path: Path, robots: dict[tuple, Robot]) -> list[Written]:
+def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple, Robot]) -> list[Written]:
     try:
         segments = pl.read_parquet(path)
     except (OSError, pl.exceptions.PolarsError) as exc:
@@ -51,9 +52,9 @@ def _read_part(out_dir: Path, path: Path, robots: dict[tuple, Robot]) -> list[Wr
     found = []
     for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
         run = frame.row(0, named=True)
-        key = (run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
+        key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
         if key not in robots:
-            robots[key] = recorded_robot(out_dir, None, run)
+            robots[key] = recorded_robot(out_dir, robot, run)
         traj = trajectory_from_segments(frame)
         if traj.joint_names != robots[key].joint_names:
             raise PtpError(f"{path}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
