@@ -16,12 +16,18 @@ RobotOpt = Annotated[
 
 def export(
     out_dir: OutDirArg,
-    fmt: Annotated[str, typer.Option("--format", "-f", help="csv (uniform grid), ros2 (JointTrajectory) or urscript.")] = "csv",
+    fmt: Annotated[
+        str, typer.Option("--format", "-f", help="csv (uniform grid), ros2 (JointTrajectory) or urscript.")
+    ] = "csv",
     rate: Annotated[
         float | None, typer.Option("--rate", help="Grid rate in Hz, e.g. 125, 250, 500, 1000. [default: 500]")
     ] = None,
-    degrees: Annotated[bool, typer.Option("--degrees", help="CSV angles in degrees (prismatic joints stay in m).")] = False,
-    out: Annotated[Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/export]")] = None,
+    degrees: Annotated[
+        bool, typer.Option("--degrees", help="CSV angles in degrees (prismatic joints stay in m).")
+    ] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/export]")
+    ] = None,
     force: ForceOpt = False,
     robot: RobotOpt = None,
 ) -> None:
@@ -39,13 +45,18 @@ def plot(
     quantity: Annotated[
         str, typer.Option("--quantity", "-q", help="position, velocity, acceleration, jerk or torque.")
     ] = "velocity",
-    joint: Annotated[list[str] | None, typer.Option("--joint", "-j", help="Joint to draw; repeat for more. [default: all]")] = None,
+    joint: Annotated[
+        list[str] | None, typer.Option("--joint", "-j", help="Joint to draw; repeat for more. [default: all]")
+    ] = None,
     inputs: Annotated[
-        list[str] | None, typer.Option("--input", "-i", help="Input (file stem, batch part or source) to plot; repeat for more.")
+        list[str] | None,
+        typer.Option("--input", "-i", help="Input (file stem, batch part or source) to plot; repeat for more."),
     ] = None,
     method: Annotated[list[str] | None, typer.Option("--method", "-m", help="Method to plot; repeat for more.")] = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="Angles in degrees (prismatic joints stay in m).")] = False,
-    out: Annotated[Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/plots]")] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Folder to write in. [default: OUT_DIR/plots]")
+    ] = None,
     force: ForceOpt = False,
     robot: RobotOpt = None,
 ) -> None:

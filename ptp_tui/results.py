@@ -64,7 +64,8 @@ PROFILE_COLUMNS = {
 # Units of the columns of every table (a column not listed is a name, a flag or a count; verify.parquet's
 # value and limit are in the row's own `unit`). Positions are in metres for prismatic joints.
 SEGMENT_NUMBERING = "segment k runs from waypoint k-1 to waypoint k, counted from 1; waypoint 0 is the start"
-_Q, _V, _A, _J = "rad (m if prismatic)", "rad/s (m/s if prismatic)", "rad/s^2 (m/s^2 if prismatic)", "rad/s^3 (m/s^3 if prismatic)"
+_Q, _V = "rad (m if prismatic)", "rad/s (m/s if prismatic)"
+_A, _J = "rad/s^2 (m/s^2 if prismatic)", "rad/s^3 (m/s^3 if prismatic)"
 COLUMN_UNITS = {
     "t": "s", "q": _Q, "qd": _V, "qdd": _A, "qddd": _J, "torque": "N m", "torque_share": "1 (|torque| / rated torque)",
     "q_start": _Q, "q_end": _Q, "displacement": _Q, "profile_distance": _Q, "deviation_end": _Q, "tolerance_end": _Q,

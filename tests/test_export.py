@@ -50,7 +50,8 @@ def paper6_plans(tmp_path_factory):
 @pytest.fixture(scope="module")
 def ur5e_plans(tmp_path_factory):
     folder = tmp_path_factory.mktemp("ur5e")
-    return folder, *plan_folder(folder, "ur5e", UR5E, {"proposed": PLANS["proposed"], "continuous": PLANS["continuous"]})
+    methods = {m: PLANS[m] for m in ("proposed", "continuous")}
+    return folder, *plan_folder(folder, "ur5e", UR5E, methods)
 
 
 def export(*args):
@@ -74,7 +75,8 @@ def test_csv_of_every_method_is_the_trajectory_on_a_uniform_grid(paper6_plans, t
         steps = np.diff(t)
         assert np.allclose(steps[:-1], 1 / rate, rtol=0, atol=1e-12) and 0 < steps[-1] <= 1 / rate + 1e-6
         state = traj.evaluate(t)
-        for field, quantity, unit in (("q", "position", "rad"), ("qd", "velocity", "rad/s"), ("qdd", "acceleration", "rad/s^2")):
+        columns = (("q", "position", "rad"), ("qd", "velocity", "rad/s"), ("qdd", "acceleration", "rad/s^2"))
+        for field, quantity, unit in columns:
             columns = [f"{j}_{quantity}_{unit}" for j in robot.joint_names]
             assert_close(frame.select(columns).to_numpy(), getattr(state, field))
         assert not any("torque" in c for c in frame.columns)  # paper6 has no model
@@ -123,7 +125,8 @@ def test_ros2_yaml_is_a_joint_trajectory_of_the_exact_motion(paper6_plans, tmp_p
             assert set(d) == {"sec", "nanosec"} and type(d["sec"]) is int and 0 <= d["nanosec"] < 10**9
         ns = np.array([p["time_from_start"]["sec"] * 10**9 + p["time_from_start"]["nanosec"] for p in points])
         t = grid_times(traj.total_time, 250.0)
-        assert np.array_equal(ns[:-1], np.arange(len(ns) - 1) * 4_000_000) and abs(ns[-1] - traj.total_time * 1e9) <= 0.5
+        assert np.array_equal(ns[:-1], np.arange(len(ns) - 1) * 4_000_000)
+        assert abs(ns[-1] - traj.total_time * 1e9) <= 0.5
         state = traj.evaluate(t)
         for key, field in (("positions", "q"), ("velocities", "qd"), ("accelerations", "qdd")):
             assert_close([p[key] for p in points], getattr(state, field))
@@ -167,7 +170,8 @@ def test_what_a_format_cannot_serve_is_one_line(paper6_plans, tmp_path, args, me
 
 def test_urscript_refuses_another_rate(ur5e_plans, tmp_path):
     result = export(ur5e_plans[0], "--format", "urscript", "--rate", 250, "--out", tmp_path)
-    assert result.exit_code == 2 and "streams at the UR controller's 500 Hz; --rate 250 cannot be served" in result.output
+    assert result.exit_code == 2
+    assert "streams at the UR controller's 500 Hz; --rate 250 cannot be served" in result.output
 
 
 def test_an_earlier_export_is_replaced_only_with_force(paper6_plans, tmp_path):
@@ -237,7 +241,8 @@ def test_a_full_disk_keeps_the_earlier_export_whole_and_leaves_no_partial_file(p
 
     monkeypatch.setattr(ros2, "write_json", full_disk)
     result = export(folder, "--format", "ros2", "--rate", 250, "--out", tmp_path, "--force")
-    assert result.exit_code == 1 and result.output == f"error: {tmp_path}: cannot write the exports: No space left on device\n"
+    assert result.exit_code == 1
+    assert result.output == f"error: {tmp_path}: cannot write the exports: No space left on device\n"
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before  # old files whole, no temporary left
 
 

@@ -18,7 +18,8 @@ TABLES = ("samples.parquet", "segments.parquet", "verify.parquet")
 
 
 def ptp(*args):
-    return subprocess.run([sys.executable, "-m", "ptp_tui", *map(str, args)], capture_output=True, text=True, timeout=300)
+    command = [sys.executable, "-m", "ptp_tui", *map(str, args)]
+    return subprocess.run(command, capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +66,8 @@ def test_every_parquet_file_carries_units_and_version(ur5e_out, tmp_path):
         assert meta["ptp_version"] == __version__ and meta["ptp_segments"] == SEGMENT_NUMBERING
         units = json.loads(meta["ptp_units"])
         columns = pl.read_parquet_schema(path)
-        floats = [c for c, dtype in columns.items() if dtype in (pl.Float64, pl.List(pl.Float64)) and c not in ("value", "limit")]
+        numbers = (pl.Float64, pl.List(pl.Float64))
+        floats = [c for c, dtype in columns.items() if dtype in numbers and c not in ("value", "limit")]
         assert floats and all(units[c] == COLUMN_UNITS[c] for c in floats), path
 
 

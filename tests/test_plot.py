@@ -89,7 +89,8 @@ def test_what_cannot_be_plotted_is_one_line(paper6_folder, tmp_path, args, messa
 
 
 def test_plot_as_a_subprocess_keeps_stderr_clean_and_files_it_did_not_write(paper6_folder, tmp_path):
-    command = [sys.executable, "-m", "ptp_tui", "plot", str(paper6_folder), "-q", "jerk", "-i", "table6", "-o", str(tmp_path)]
+    command = [sys.executable, "-m", "ptp_tui", "plot", str(paper6_folder), "-q", "jerk", "-i", "table6",
+               "-o", str(tmp_path)]
     run = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and run.stderr == "" and len(run.stdout.splitlines()) == 6
     before = (tmp_path / "table6.reference.jerk.svg").read_bytes()

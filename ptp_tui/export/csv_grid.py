@@ -18,7 +18,8 @@ def csv_frame(grid: GridSamples, names: tuple[str, ...], prismatic: tuple[bool, 
     data: dict[str, np.ndarray] = {"t": grid.t}
     for quantity, field, order in COLUMNS:
         values = getattr(grid.state, field) * scale
-        data.update({f"{n}_{quantity}_{unit(p, degrees, order)}": values[:, j] for j, (n, p) in enumerate(zip(names, prismatic))})
+        for j, (name, p) in enumerate(zip(names, prismatic)):
+            data[f"{name}_{quantity}_{unit(p, degrees, order)}"] = values[:, j]
     if grid.torque is not None:
         data.update({f"{n}_torque_Nm": grid.torque[:, j] for j, n in enumerate(names)})
     return pl.DataFrame(data)

@@ -19,7 +19,9 @@ Writer = Callable[[Path], None]
 Plan = list[tuple[Written, list[Path]]]  # every trajectory and the files it goes to
 
 
-def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None, robot: str | None = None) -> Plan:
+def plan_export(
+    out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None, robot: str | None = None
+) -> Plan:
     """Read every trajectory of `out_dir` and check what the format cannot serve (robot, rate, grid size)
     before the first file is written."""
     check_options(fmt, rate, degrees)
@@ -31,7 +33,8 @@ def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest
         if fmt == "urscript":
             urscript.check_robot(item.robot, rate)
         traj = item.trajectory
-        check_rate(DEFAULT_RATE if rate is None else rate, traj.total_time, len(traj.joint_names), f"{item.source} ({item.method})")
+        what = f"{item.source} ({item.method})"
+        check_rate(DEFAULT_RATE if rate is None else rate, traj.total_time, len(traj.joint_names), what)
     return [(item, _paths(item, fmt, dest)) for item in written]
 
 

@@ -25,7 +25,8 @@ def plan_plots(out_dir: Path, quantity: str, joints: list[str] | None, inputs: l
     dest = out_dir / "plots" if dest is None else dest
     if dest.exists() and not dest.is_dir():
         raise PtpError(f"{dest}: exists and is not a folder; give --out a folder to write the plots in")
-    return [(w, check_plot(w, quantity, joints), [dest / f"{w.name}.{quantity}.{x}" for x in ("png", "svg")]) for w in chosen]
+    return [(w, check_plot(w, quantity, joints), [dest / f"{w.name}.{quantity}.{ext}" for ext in ("png", "svg")])
+            for w in chosen]
 
 
 def write_plots(plan: Plan, quantity: str, degrees: bool, force: bool) -> list[Path]:

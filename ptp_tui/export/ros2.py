@@ -43,13 +43,15 @@ def write_yaml(grid: GridSamples, names: tuple[str, ...], path: Path, goal: bool
     parts = []
     for n, (key, _) in enumerate(FIELDS):
         parts += [f"{pad}{'- ' if n == 0 else '  '}{key}: [", pl.col(key), "]\n"]
-    parts += [f"{pad}  effort: []\n{pad}  time_from_start: {{sec: ", pl.col("sec"), ", nanosec: ", pl.col("nanosec"), "}"]
+    parts += [f"{pad}  effort: []\n{pad}  time_from_start: {{sec: ", pl.col("sec"), ", nanosec: ", pl.col("nanosec"),
+              "}"]
     _write(path, "\n".join(head) + "\n", parts, "\n", "\n", grid)
 
 
 def write_json(grid: GridSamples, names: tuple[str, ...], path: Path) -> None:
     """The same message as JSON, one point per line."""
-    head = '{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}, ' f'"joint_names": {json.dumps(list(names))}, "points": [\n'
+    header = '"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}'
+    head = f'{{{header}, "joint_names": {json.dumps(list(names))}, "points": [\n'
     parts = []
     for n, (key, _) in enumerate(FIELDS):
         parts += [f'{"{" if n == 0 else ", "}"{key}": [', pl.col(key), "]"]

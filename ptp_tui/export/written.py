@@ -39,7 +39,8 @@ def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
     names = [w.name for w in written]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
-        raise PtpError(f"{out_dir}: more than one trajectory would be exported as {', '.join(twice)}; export their folders apart")
+        raise PtpError(f"{out_dir}: more than one trajectory would be exported as {', '.join(twice)}; "
+                       "export their folders apart")
     return written
 
 

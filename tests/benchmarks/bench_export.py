@@ -61,9 +61,11 @@ def main() -> None:
         waypoints(wp, args.waypoints)
         subprocess.run([PTP, "plan", str(wp), "-r", "ur5e", "--rate", "0", "--no-verify", "--out", str(folder)],
                        check=True, stdout=subprocess.DEVNULL)
-        peer, peer_peak = median_run(["plan", str(wp), "-r", "ur5e", "--rate", "500", "--no-verify", "--out", str(Path(tmp) / "peer")], args.runs)
-        rows = [{"command": "ptp plan --out --rate 500 (peer)", "wall s": peer, "ratio": 1.0, "peak MiB": peer_peak / 2**20,
-                 "MB written": (Path(tmp) / "peer" / "samples.parquet").stat().st_size / 1e6}]
+        peer_out = Path(tmp) / "peer"
+        peer_args = ["plan", str(wp), "-r", "ur5e", "--rate", "500", "--no-verify", "--out", str(peer_out)]
+        peer, peer_peak = median_run(peer_args, args.runs)
+        rows = [{"command": "ptp plan --out --rate 500 (peer)", "wall s": peer, "ratio": 1.0,
+                 "peak MiB": peer_peak / 2**20, "MB written": (peer_out / "samples.parquet").stat().st_size / 1e6}]
         for fmt in FORMATS:
             seconds, peak = median_run(["export", str(folder), "--format", fmt, "--force"], args.runs)
             written = sum(p.stat().st_size for p in (folder / "export").iterdir() if p.is_file())
