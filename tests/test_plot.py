@@ -97,3 +97,9 @@ def test_plot_as_a_subprocess_keeps_stderr_clean_and_files_it_did_not_write(pape
     again = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert again.returncode == 1 and "exists; pass --force" in again.stderr and again.stderr.count("\n") == 1
     assert (tmp_path / "table6.reference.jerk.svg").read_bytes() == before
+
+
+def test_a_joint_keeps_its_colour_when_others_are_left_out(paper6_folder):
+    item = next(w for w in read_written(paper6_folder) if w.method == "proposed")
+    lines = figure(item, "position", [2, 4], degrees=True).axes[0].get_lines()
+    assert [line.get_color() for line in lines if line.get_label() in ("J3", "J5")] == [COLOURS[2], COLOURS[4]]

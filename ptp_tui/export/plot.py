@@ -41,8 +41,8 @@ def figure(item: Written, quantity: str, joints: list[int], degrees: bool) -> Fi
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     at_waypoints = np.searchsorted(t, traj.waypoint_times).clip(max=len(t) - 1)
-    for n, j in enumerate(joints):
-        colour = COLOURS[n % len(COLOURS)]
+    for j in joints:
+        colour = COLOURS[j % len(COLOURS)]  # by joint, so a joint keeps its colour in every plot
         ax.plot(t, values[:, j], color=colour, linewidth=1.4, label=robot.joint_names[j])
         ax.plot(t[at_waypoints], values[at_waypoints, j], "o", color=colour, markersize=3.5)
         if limits is not None:
