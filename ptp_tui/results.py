@@ -193,6 +193,8 @@ def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
     numbers = [c for c in columns if SEGMENT_SCHEMA[c] == pl.Float64]
     if not frame.select(pl.all_horizontal(pl.col(numbers).is_finite().fill_null(False)).all()).item():
         raise PtpError(f"{what}: empty, NaN or infinite values; plan it again")
+    if frame["segment"].min() == 0:
+        raise PtpError(f"{what}: segments counted from 0, as ptp_tui wrote them before 0.2; plan it again")
     n_j = int(frame["joint_index"].max()) + 1
     n_s = int(frame["segment"].max())  # counted from 1 (SEGMENT_NUMBERING)
     cells = frame.select(pl.struct("segment", "joint_index").n_unique()).item()

@@ -88,3 +88,12 @@ def test_segments_are_counted_from_1_everywhere(ur5e_out):
     text = ptp("plan", UR5E, "-r", "ur5e", "--no-verify").stdout.splitlines()
     rows = [line.split()[0] for line in text if line[:3].strip().isdigit()]
     assert rows == [str(k) for k in range(1, n + 1)]
+
+
+def test_results_of_the_old_numbering_are_named_as_such(tmp_path):
+    assert ptp("plan", TABLE6, "-r", "paper6", "--rate", 0, "--out", tmp_path).returncode == 0
+    segments = pl.read_parquet(tmp_path / "segments.parquet")
+    segments.with_columns(pl.col("segment") - 1).write_parquet(tmp_path / "segments.parquet")
+    run = ptp("verify", tmp_path)
+    assert run.returncode == 2 and run.stderr.count("\n") == 1
+    assert "segments counted from 0, as ptp_tui wrote them before 0.2; plan it again" in run.stderr
