@@ -50,8 +50,7 @@ def paper6_plans(tmp_path_factory):
 @pytest.fixture(scope="module")
 def ur5e_plans(tmp_path_factory):
     folder = tmp_path_factory.mktemp("ur5e")
-    methods = {m: PLANS[m] for m in ("proposed", "continuous")}
-    return folder, *plan_folder(folder, "ur5e", UR5E, methods)
+    return folder, *plan_folder(folder, "ur5e", UR5E)
 
 
 def export(*args):
