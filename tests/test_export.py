@@ -11,6 +11,8 @@ import numpy as np
 import polars as pl
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
@@ -48,7 +50,7 @@ def paper6_plans(tmp_path_factory):
 @pytest.fixture(scope="module")
 def ur5e_plans(tmp_path_factory):
     folder = tmp_path_factory.mktemp("ur5e")
-    return folder, *plan_folder(folder, "ur5e", UR5E, {"proposed": PLANS["proposed"], "continuous": PLANS["continuous"]})
+    return folder, *plan_folder(folder, "ur5e", UR5E)
 
 
 def export(*args):
@@ -72,7 +74,8 @@ def test_csv_of_every_method_is_the_trajectory_on_a_uniform_grid(paper6_plans, t
         steps = np.diff(t)
         assert np.allclose(steps[:-1], 1 / rate, rtol=0, atol=1e-12) and 0 < steps[-1] <= 1 / rate + 1e-6
         state = traj.evaluate(t)
-        for field, quantity, unit in (("q", "position", "rad"), ("qd", "velocity", "rad/s"), ("qdd", "acceleration", "rad/s^2")):
+        columns = (("q", "position", "rad"), ("qd", "velocity", "rad/s"), ("qdd", "acceleration", "rad/s^2"))
+        for field, quantity, unit in columns:
             columns = [f"{j}_{quantity}_{unit}" for j in robot.joint_names]
             assert_close(frame.select(columns).to_numpy(), getattr(state, field))
         assert not any("torque" in c for c in frame.columns)  # paper6 has no model
@@ -121,7 +124,8 @@ def test_ros2_yaml_is_a_joint_trajectory_of_the_exact_motion(paper6_plans, tmp_p
             assert set(d) == {"sec", "nanosec"} and type(d["sec"]) is int and 0 <= d["nanosec"] < 10**9
         ns = np.array([p["time_from_start"]["sec"] * 10**9 + p["time_from_start"]["nanosec"] for p in points])
         t = grid_times(traj.total_time, 250.0)
-        assert np.array_equal(ns[:-1], np.arange(len(ns) - 1) * 4_000_000) and abs(ns[-1] - traj.total_time * 1e9) <= 0.5
+        assert np.array_equal(ns[:-1], np.arange(len(ns) - 1) * 4_000_000)
+        assert abs(ns[-1] - traj.total_time * 1e9) <= 0.5
         state = traj.evaluate(t)
         for key, field in (("positions", "q"), ("velocities", "qd"), ("accelerations", "qdd")):
             assert_close([p[key] for p in points], getattr(state, field))
@@ -165,7 +169,8 @@ def test_what_a_format_cannot_serve_is_one_line(paper6_plans, tmp_path, args, me
 
 def test_urscript_refuses_another_rate(ur5e_plans, tmp_path):
     result = export(ur5e_plans[0], "--format", "urscript", "--rate", 250, "--out", tmp_path)
-    assert result.exit_code == 2 and "streams at the UR controller's 500 Hz; --rate 250 cannot be served" in result.output
+    assert result.exit_code == 2
+    assert "streams at the UR controller's 500 Hz; --rate 250 cannot be served" in result.output
 
 
 def test_an_earlier_export_is_replaced_only_with_force(paper6_plans, tmp_path):
@@ -204,3 +209,45 @@ def test_export_as_a_subprocess_prints_only_its_lines(paper6_plans, tmp_path):
     again = subprocess.run([sys.executable, "-m", "ptp_tui", "export", str(folder), "--out", str(tmp_path)],
                            capture_output=True, text=True, timeout=120)
     assert again.returncode == 1 and again.stderr.count("\n") == 1 and "exists; pass --force" in again.stderr
+
+
+@settings(max_examples=200)
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=6, max_size=6))
+def test_ros2_numbers_read_back_as_the_same_floats_in_yaml_and_json(row):
+    """Every finite float, the shortest text that reads back to it, with a decimal point for YAML 1.1."""
+    from ptp_tui.export.ros2 import _vectors
+    from ptp_tui.export.urscript import _vectors as ur_vectors
+
+    text = _vectors(np.array([row]))[0]
+    assert yaml.safe_load(f"[{text}]") == row and json.loads(f"[{text}]") == row
+    if max(map(abs, row)) < 1e6:  # joint positions: URScript's fixed point within 1e-15 of them
+        fixed = [float(x) for x in ur_vectors(np.array([row]))[0].split(", ")]
+        assert np.max(np.abs(np.array(fixed) - row)) <= 1e-15 * (1 + max(map(abs, row)))
+
+
+def test_a_full_disk_keeps_the_earlier_export_whole_and_leaves_no_partial_file(paper6_plans, tmp_path, monkeypatch):
+    import errno
+
+    from ptp_tui.export import ros2
+
+    folder, _, _ = paper6_plans
+    assert export(folder, "--format", "ros2", "--out", tmp_path).exit_code == 0
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+
+    def full_disk(grid, names, path):  # the third file of the first trajectory runs out of space half-way
+        path.write_text('{"header": ')
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(ros2, "write_json", full_disk)
+    result = export(folder, "--format", "ros2", "--rate", 250, "--out", tmp_path, "--force")
+    assert result.exit_code == 1
+    assert result.output == f"error: {tmp_path}: cannot write the exports: No space left on device\n"
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before  # old files whole, no temporary left
+
+
+def test_results_without_a_recorded_robot_take_robot(tmp_path):
+    """The TUI saves results of an unknown robot without one: --robot names it (for torques, the UR check)."""
+    robot, trajs = plan_folder(tmp_path, "ur5e", UR5E, {"proposed": PLANS["proposed"]})
+    write_plan(list(trajs.values()), tmp_path, 0.0, str(UR5E))  # no run parameters
+    assert "no robot is recorded" in export(tmp_path).output
+    assert export(tmp_path, "--robot", "ur5e", "--format", "urscript").exit_code == 0

@@ -18,7 +18,8 @@ TABLES = ("samples.parquet", "segments.parquet", "verify.parquet")
 
 
 def ptp(*args):
-    return subprocess.run([sys.executable, "-m", "ptp_tui", *map(str, args)], capture_output=True, text=True, timeout=300)
+    command = [sys.executable, "-m", "ptp_tui", *map(str, args)]
+    return subprocess.run(command, capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +66,8 @@ def test_every_parquet_file_carries_units_and_version(ur5e_out, tmp_path):
         assert meta["ptp_version"] == __version__ and meta["ptp_segments"] == SEGMENT_NUMBERING
         units = json.loads(meta["ptp_units"])
         columns = pl.read_parquet_schema(path)
-        floats = [c for c, dtype in columns.items() if dtype in (pl.Float64, pl.List(pl.Float64)) and c not in ("value", "limit")]
+        numbers = (pl.Float64, pl.List(pl.Float64))
+        floats = [c for c, dtype in columns.items() if dtype in numbers and c not in ("value", "limit")]
         assert floats and all(units[c] == COLUMN_UNITS[c] for c in floats), path
 
 
@@ -86,3 +88,12 @@ def test_segments_are_counted_from_1_everywhere(ur5e_out):
     text = ptp("plan", UR5E, "-r", "ur5e", "--no-verify").stdout.splitlines()
     rows = [line.split()[0] for line in text if line[:3].strip().isdigit()]
     assert rows == [str(k) for k in range(1, n + 1)]
+
+
+def test_results_of_the_old_numbering_are_named_as_such(tmp_path):
+    assert ptp("plan", TABLE6, "-r", "paper6", "--rate", 0, "--out", tmp_path).returncode == 0
+    segments = pl.read_parquet(tmp_path / "segments.parquet")
+    segments.with_columns(pl.col("segment") - 1).write_parquet(tmp_path / "segments.parquet")
+    run = ptp("verify", tmp_path)
+    assert run.returncode == 2 and run.stderr.count("\n") == 1
+    assert "segments counted from 0, as ptp_tui wrote them before 0.2; plan it again" in run.stderr

@@ -89,10 +89,17 @@ def test_what_cannot_be_plotted_is_one_line(paper6_folder, tmp_path, args, messa
 
 
 def test_plot_as_a_subprocess_keeps_stderr_clean_and_files_it_did_not_write(paper6_folder, tmp_path):
-    command = [sys.executable, "-m", "ptp_tui", "plot", str(paper6_folder), "-q", "jerk", "-i", "table6", "-o", str(tmp_path)]
+    command = [sys.executable, "-m", "ptp_tui", "plot", str(paper6_folder), "-q", "jerk", "-i", "table6",
+               "-o", str(tmp_path)]
     run = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and run.stderr == "" and len(run.stdout.splitlines()) == 6
     before = (tmp_path / "table6.reference.jerk.svg").read_bytes()
     again = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert again.returncode == 1 and "exists; pass --force" in again.stderr and again.stderr.count("\n") == 1
     assert (tmp_path / "table6.reference.jerk.svg").read_bytes() == before
+
+
+def test_a_joint_keeps_its_colour_when_others_are_left_out(paper6_folder):
+    item = next(w for w in read_written(paper6_folder) if w.method == "proposed")
+    lines = figure(item, "position", [2, 4], degrees=True).axes[0].get_lines()
+    assert [line.get_color() for line in lines if line.get_label() in ("J3", "J5")] == [COLOURS[2], COLOURS[4]]

@@ -19,11 +19,13 @@ Writer = Callable[[Path], None]
 Plan = list[tuple[Written, list[Path]]]  # every trajectory and the files it goes to
 
 
-def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None) -> Plan:
+def plan_export(
+    out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest: Path | None, robot: str | None = None
+) -> Plan:
     """Read every trajectory of `out_dir` and check what the format cannot serve (robot, rate, grid size)
     before the first file is written."""
     check_options(fmt, rate, degrees)
-    written = read_written(out_dir)
+    written = read_written(out_dir, robot)
     dest = out_dir / "export" if dest is None else dest
     if dest.exists() and not dest.is_dir():
         raise PtpError(f"{dest}: exists and is not a folder; give --out a folder to write the exports in")
@@ -31,7 +33,8 @@ def plan_export(out_dir: Path, fmt: str, rate: float | None, degrees: bool, dest
         if fmt == "urscript":
             urscript.check_robot(item.robot, rate)
         traj = item.trajectory
-        check_rate(DEFAULT_RATE if rate is None else rate, traj.total_time, len(traj.joint_names), f"{item.source} ({item.method})")
+        what = f"{item.source} ({item.method})"
+        check_rate(DEFAULT_RATE if rate is None else rate, traj.total_time, len(traj.joint_names), what)
     return [(item, _paths(item, fmt, dest)) for item in written]
 
 
@@ -73,8 +76,9 @@ def _writers(item: Written, fmt: str, rate: float | None, degrees: bool) -> list
         return [lambda tmp: frame.write_csv(tmp)]
     if fmt == "urscript":
         return [_text(urscript.program(grid, item.name, item.source, item.method))]
-    msg = ros2.message(grid, item.trajectory.joint_names)
-    return [_text(ros2.to_yaml(msg)), _text(ros2.to_yaml(msg, goal=True)), _text(ros2.to_json(msg))]
+    names = item.trajectory.joint_names
+    return [lambda tmp: ros2.write_yaml(grid, names, tmp), lambda tmp: ros2.write_yaml(grid, names, tmp, goal=True),
+            lambda tmp: ros2.write_json(grid, names, tmp)]
 
 
 def _text(text: str) -> Writer:

@@ -15,9 +15,9 @@ Plan = list[tuple[Written, list[int], list[Path]]]  # every trajectory, the join
 
 
 def plan_plots(out_dir: Path, quantity: str, joints: list[str] | None, inputs: list[str] | None,
-               methods: list[str] | None, dest: Path | None) -> Plan:
+               methods: list[str] | None, dest: Path | None, robot: str | None = None) -> Plan:
     """The trajectories of `out_dir` to plot (all, or those of `inputs` and `methods`), checked before any is drawn."""
-    written = read_written(out_dir)
+    written = read_written(out_dir, robot)
     chosen = [w for w in written if _wanted(w, inputs, methods)]
     if not chosen:
         known = ", ".join(w.name for w in written)
@@ -25,7 +25,8 @@ def plan_plots(out_dir: Path, quantity: str, joints: list[str] | None, inputs: l
     dest = out_dir / "plots" if dest is None else dest
     if dest.exists() and not dest.is_dir():
         raise PtpError(f"{dest}: exists and is not a folder; give --out a folder to write the plots in")
-    return [(w, check_plot(w, quantity, joints), [dest / f"{w.name}.{quantity}.{x}" for x in ("png", "svg")]) for w in chosen]
+    return [(w, check_plot(w, quantity, joints), [dest / f"{w.name}.{quantity}.{ext}" for ext in ("png", "svg")])
+            for w in chosen]
 
 
 def write_plots(plan: Plan, quantity: str, degrees: bool, force: bool) -> list[Path]:
