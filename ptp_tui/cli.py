@@ -131,6 +131,7 @@ def plan(
 ) -> None:
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import plan_robot, trajectory_summary
+    from ptp_tui.progress import progress
     from ptp_tui.robot import load_robot
     from ptp_tui.waypoints import read_waypoints
 
@@ -138,23 +139,25 @@ def plan(
     check_rate(rate)
     zone = check_blend(methods, blend, tolerance)
     bot = guarded(2, lambda: load_robot(robot))
-    points = guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic))
-    trajs = guarded(2, lambda: [plan_robot(bot, points.positions, m, config, accel, blend, zone) for m in methods])
-    safe = []
-    if torque_safe:
-        from ptp_tui.torque_safe import torque_safe_plans
+    steps = 1 + len(methods) + torque_safe + verify + (out is not None)
+    with progress(f"planning {waypoints.name}", steps) as step:  # a bar on a terminal only
+        points = step(guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic)))
+        trajs = guarded(2, lambda: [step(plan_robot(bot, points.positions, m, config, accel, blend, zone)) for m in methods])
+        safe = []
+        if torque_safe:
+            from ptp_tui.torque_safe import torque_safe_plans
 
-        safe = guarded(2, lambda: torque_safe_plans(bot, trajs, config, accel, rate))
-    trajs = [s.trajectory for s in safe] or trajs
-    if out is not None and rate > 0:  # a rate too high for the motion fails now, not after verification
-        from ptp_tui.results import check_sample_rows
+            safe = step(guarded(2, lambda: torque_safe_plans(bot, trajs, config, accel, rate)))
+        trajs = [s.trajectory for s in safe] or trajs
+        if out is not None and rate > 0:  # a rate too high for the motion fails now, not after verification
+            from ptp_tui.results import check_sample_rows
 
-        guarded(2, lambda: [check_sample_rows(t, rate, str(waypoints)) for t in trajs])
-    reports = guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate)) if verify else []
-    if out is not None:
-        from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
+            guarded(2, lambda: [check_sample_rows(t, rate, str(waypoints)) for t in trajs])
+        reports = step(guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate))) if verify else []
+        if out is not None:
+            from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-        guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports))
+            step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports)))
     from ptp_tui.report import shown_segments
 
     take = None if as_json else shown_segments(trajs[0].n_segments)  # a terminal table shows a long plan's ends
