@@ -72,7 +72,7 @@ def constant(value: Any, rows: int, dtype: Any) -> pl.Series:
 def names_at(names: tuple[str, ...], index: np.ndarray) -> pl.Series:
     """The names at `index` as a String column (null at -1), without a Python list per row."""
     index = np.asarray(index)
-    return pl.Series([*names, None], dtype=pl.String).gather(np.where(index >= 0, index, len(names)))
+    return pl.Series([*names, None], dtype=pl.String)[np.where(index >= 0, index, len(names))]
 
 
 def run_columns(run: dict[str, Any] | None, rows: int) -> dict[str, pl.Series]:
@@ -206,7 +206,8 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTraj
     def column(col: str) -> np.ndarray:
         return first[col].to_numpy()
 
-    max_joint = first["max_joint"].replace_strict(names, range(n_j), default=-1, return_dtype=pl.Int64).fill_null(-1).to_numpy()
+    index = {name: i for i, name in enumerate(names)}  # a damaged table may name a joint twice: the last counts
+    max_joint = first["max_joint"].replace_strict(index, default=-1, return_dtype=pl.Int64).fill_null(-1).to_numpy()
     waypoints = np.vstack([grid("q_start"), grid("q_end")[-1:]])
     profiles = Profiles(**{field: column(col) for field, col in PROFILE_COLUMNS.items()})
     return Trajectory(
