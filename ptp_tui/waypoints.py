@@ -13,6 +13,7 @@ import io
 import math
 import re
 import stat
+import warnings
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -56,7 +57,7 @@ def read_waypoints(
         header, rows, lines, header_line = _csv_rows(path)
         where = f"line {header_line}"
     order = _column_order(path, where, header, rows, joint_names)
-    values = rows[:, order] if rows.size else np.zeros((len(rows), len(joint_names)))
+    values = np.ascontiguousarray(rows[:, order])  # C order: the model computes per row
     linear = np.array(prismatic if prismatic is not None else [False] * len(joint_names), bool)
     if degrees:
         values[:, ~linear] = np.deg2rad(values[:, ~linear])
@@ -146,7 +147,9 @@ def _parse(body: str, sep: str | None, width: int) -> np.ndarray | None:
         if not text.strip():
             return np.zeros((0, width))
         try:
-            rows = np.loadtxt(io.StringIO(text), delimiter=sep, comments="#", ndmin=2, dtype=float)
+            with warnings.catch_warnings():  # only comments: no rows, found line by line below
+                warnings.simplefilter("ignore", UserWarning)
+                rows = np.loadtxt(io.StringIO(text), delimiter=sep, comments="#", ndmin=2, dtype=float)
         except ValueError:
             continue
         return rows if rows.shape[1] == width and np.isfinite(rows).all() else None

@@ -300,3 +300,10 @@ def test_methods_that_plan_the_same_motion_share_one_verification(robots):
         assert a.method == b.method and a.n_samples == b.n_samples
         for field in ("value", "limit", "utilisation", "time"):
             np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+
+
+def test_waypoints_in_another_column_order_are_rows_in_memory(tmp_path):
+    # the model computes per waypoint row: a column-major array gives limits one rounding apart
+    wp = read_waypoints(write(tmp_path / "wp.csv", "J6,J5,J4,J3,J2,J1\n1,2,3,4,5,6\n0,0,0,0,0,0\n"), NAMES)
+    assert wp.positions.flags["C_CONTIGUOUS"]
+    np.testing.assert_array_equal(wp.positions[0], [6, 5, 4, 3, 2, 1])
