@@ -42,14 +42,14 @@ EPS = 1e-12  # s: smallest change of time the search counts as a gain
 SNAP = 1e-14  # relative to the absolute time: closer than this to a phase boundary is on it
 SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's longest phase
 GRID = 9  # candidates per line search, before refinement
-REFINE = 3  # refinement rounds around the best candidate of a line search
+REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
 TORQUE_SHARE = 1.0 - 1e-3  # of rated torque: what candidate segments may use, leaving room between samples
 
+PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
 SLOWEST = 1e-3  # a joint of a rest-to-rest segment is slowed to at most this fraction of its own speed
 JERK_SIGNS = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])  # of a double-S profile's 7 phases
-FIXED, REVERSE, CARRY = 0, 1, 2  # how a joint passes a waypoint
 
 
 @dataclass(frozen=True)
@@ -218,12 +218,22 @@ class ContinuousTrajectory:
         return float(self.waypoint_times[-1])
 
     @property
+    def time_rounding(self) -> float:
+        """How far (s) a phase boundary may lie from where its sums of phase times put it: `SNAP` of the end."""
+        return SNAP * (1.0 + self.total_time)
+
+    @property
     def start_times(self) -> np.ndarray:
         return self.waypoint_times[:-1]
 
     @property
     def displacement(self) -> np.ndarray:
         return np.diff(self.waypoints, axis=0)
+
+    @cached_property
+    def overlapping(self) -> bool:
+        """Whether a motion starts before the one before it ends (zone blending that rounds a corner)."""
+        return bool(np.any(self.motions.start[1:] < self.motions.end[:-1]))
 
     @cached_property
     def passing(self) -> State:
@@ -255,7 +265,7 @@ class ContinuousTrajectory:
         if self.n_segments == 0:
             return State.rest(self.waypoints[0], t.size)
         m = self.motions
-        if self.blend != "zone":  # the segment owning t: at a waypoint, the one it ends
+        if not self.overlapping:  # the segment owning t: at a waypoint, the one it ends
             k = self.segment_at(t)
             return State(*m.at(k, t - m.start[k]))
         # the latest motion started before t, plus the end of the one before while it lasts;
@@ -342,7 +352,6 @@ class SegmentSolver:
         import ruckig
 
         self.ruckig = ruckig
-        self.waypoints = waypoints
         self.limits = limits
         self.low, self.high = position_limits
         self.accept = accept
@@ -351,12 +360,11 @@ class SegmentSolver:
         self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
         self.planning = [x.tolist() for x in self.planning_limits]
 
-    def solve(self, k: int, v0: np.ndarray, a0: np.ndarray, v1: np.ndarray, a1: np.ndarray) -> bool:
+    def solve(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Run ruckig on segment k between the states; False where it finds no motion without braking."""
         inp = self.inp
-        inp.current_position, inp.target_position = self.waypoints[k].tolist(), self.waypoints[k + 1].tolist()
-        inp.current_velocity, inp.current_acceleration = v0.tolist(), a0.tolist()
-        inp.target_velocity, inp.target_acceleration = v1.tolist(), a1.tolist()
+        inp.current_position, inp.current_velocity, inp.current_acceleration = (x.tolist() for x in start)
+        inp.target_position, inp.target_velocity, inp.target_acceleration = (x.tolist() for x in end)
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
         try:
             result = self.otg.calculate(inp, self.out)
@@ -366,23 +374,22 @@ class SegmentSolver:
             return False
         return all(p.brake.duration == 0.0 for p in self.out.profiles[0])
 
-    def duration(self, k: int, v0, a0, v1, a1) -> float:
+    def duration(self, k: int, start: PassingState, end: PassingState) -> float:
         """Synchronised duration of segment k between the states, inf where ruckig finds none."""
-        return self.out.duration if self.solve(k, v0, a0, v1, a1) else np.inf
+        return self.out.duration if self.solve(k, start, end) else np.inf
 
     def own_durations(self) -> np.ndarray:
         """Each joint's own minimum duration in the last solved segment (the largest bounds the segment)."""
         return np.array(self.out.independent_min_durations)
 
-    def piece(self, k: int, v0, a0, v1, a1) -> Piece | None:
+    def piece(self, k: int, start: PassingState, end: PassingState) -> Piece | None:
         """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
-        if not self.solve(k, v0, a0, v1, a1):
+        if not self.solve(k, start, end):
             return None
         profiles = self.out.profiles[0]
         t = without_slivers(np.array([p.t for p in profiles]))
         j = np.array([p.j for p in profiles])
-        start = (self.waypoints[k], np.asarray(v0, float), np.asarray(a0, float))
-        j = exact_jerks(*start, t, j, (self.waypoints[k + 1], np.asarray(v1, float), np.asarray(a1, float)))
+        j = exact_jerks(*start, t, j, end)
         if j is None:
             return None
         _, p, v, a = integrate(*start, t, j)
@@ -437,32 +444,32 @@ def at_rest(*states: np.ndarray) -> bool:
     return not any(x.any() for x in states)
 
 
-def passing_kinds(waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """How each joint passes each waypoint (FIXED, REVERSE or CARRY) and the sign of the way it leaves."""
-    step = np.sign(np.diff(waypoints, axis=0))
-    before, after = np.zeros_like(waypoints), np.zeros_like(waypoints)
-    before[1:], after[:-1] = step, step
-    kind = np.full(waypoints.shape, FIXED)
-    kind[(before == after) & (before != 0)] = CARRY
-    kind[(before == -after) & (before != 0)] = REVERSE
-    return kind, after
+def free_joints(waypoints: np.ndarray) -> np.ndarray:
+    """Where a joint's passing state is free: at an intermediate waypoint it moves to or from (n_points, n_joints)."""
+    moves = np.diff(waypoints, axis=0) != 0.0
+    free = np.zeros(waypoints.shape, bool)
+    free[1:-1] = moves[:-1] | moves[1:]
+    return free
 
 
 class PassingSearch:
-    """Coordinate search over the velocity and acceleration each joint passes each waypoint with.
+    """Coordinate search over the state (velocity, acceleration; in zone blending also position) each joint
+    passes each waypoint with.
 
     It starts at rest at every waypoint (each segment the faster of the paper's
-    point-to-point motion and `rest_motions`) and, waypoint by waypoint and
-    joint by joint, line-searches the acceleration (and, where the joint carries on, the
-    velocity), keeping a change only if the two segments it touches get shorter. A joint
-    that does not bound either segment's time is left at its calm state.
+    point-to-point motion and `rest_motions`) and, waypoint by waypoint and joint by
+    joint, line-searches the velocity, the acceleration and, where `allowed` lets the
+    joint pass off its waypoint, the position, keeping a change only if the two segments
+    it touches get shorter. A joint that does not bound either segment's time is left as it is.
     """
 
     def __init__(self, solver: SegmentSolver, base: Trajectory):
         self.solver = solver
         self.base = base
-        self.kind, self.direction = passing_kinds(base.waypoints)
+        self.free = free_joints(base.waypoints)
         n_seg, n_j = base.n_segments, base.waypoints.shape[1]
+        self.allowed = np.zeros((n_seg + 1, n_j))  # how far each joint may pass off each waypoint
+        self.q = base.waypoints.copy()
         self.v = np.zeros((n_seg + 1, n_j))
         self.a = np.zeros((n_seg + 1, n_j))
         # the limits a passing state must respect: those of both segments it joins
@@ -478,20 +485,29 @@ class PassingSearch:
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
         self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
 
-    def estimate(self, k: int, v0, a0, v1, a1) -> float:
-        """Duration of segment k between the states, as `build` makes it when every check passes."""
-        return self.rest[k][0] if at_rest(v0, a0, v1, a1) else self.solver.duration(k, v0, a0, v1, a1)
+    def state(self, k: int) -> PassingState:
+        """The state waypoint k is passed with."""
+        return self.q[k], self.v[k], self.a[k]
 
-    def build(self, k: int, v0, a0, v1, a1) -> tuple[float, Piece | None, np.ndarray]:
+    def at_rest(self, k: int, start: PassingState, end: PassingState) -> bool:
+        """Whether segment k runs from rest at its waypoint to rest at the next (the rest or point-to-point motion)."""
+        w = self.base.waypoints
+        return at_rest(*start[1:], *end[1:]) and np.array_equal(start[0], w[k]) and np.array_equal(end[0], w[k + 1])
+
+    def estimate(self, k: int, start: PassingState, end: PassingState) -> float:
+        """Duration of segment k between the states, as `build` makes it when every check passes."""
+        return self.rest[k][0] if self.at_rest(k, start, end) else self.solver.duration(k, start, end)
+
+    def build(self, k: int, start: PassingState, end: PassingState) -> tuple[float, Piece | None, np.ndarray]:
         """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of segment k.
 
         The duration is inf if no motion between these (not all rest) states passes the checks.
         """
-        if at_rest(v0, a0, v1, a1):
+        if self.at_rest(k, start, end):
             return (*self.rest[k], self.rest_own[k])
-        piece = self.solver.piece(k, v0, a0, v1, a1)
+        piece = self.solver.piece(k, start, end)
         if piece is None:
-            return np.inf, None, np.zeros(len(v0))
+            return np.inf, None, np.zeros(len(start[0]))
         return piece.duration, piece, self.solver.own_durations()
 
     def run(self) -> None:
@@ -500,7 +516,7 @@ class PassingSearch:
         A line searched before is searched again only once a state it depends on (at its
         waypoint or either neighbour) has changed, since it would find the same point.
         """
-        free = [(int(k), int(i)) for k, i in np.argwhere(self.kind != FIXED)]
+        free = [(int(k), int(i)) for k, i in np.argwhere(self.free)]
         changes = np.zeros(len(self.v), int)  # per waypoint, how often its passing state changed
         searched: dict[tuple[int, int, str], tuple[int, ...]] = {}
         for _ in range(SWEEPS):
@@ -508,7 +524,7 @@ class PassingSearch:
             for k, i in free:
                 if not self.bounds(k, i):
                     continue
-                for line in ("a", "v") if self.kind[k, i] == CARRY else ("a",):
+                for line in ("v", "a", "q") if self.allowed[k, i] > 0.0 else ("v", "a"):
                     seen = tuple(changes[k - 1 : k + 2])
                     if searched.get((k, i, line)) == seen:
                         continue
@@ -529,39 +545,40 @@ class PassingSearch:
                 return True
         return False
 
-    def with_state(self, k: int, i: int, v: float, a: float) -> tuple[np.ndarray, np.ndarray]:
-        """The passing velocities and accelerations at waypoint k with joint i's replaced."""
-        vk, ak = self.v[k].copy(), self.a[k].copy()
-        vk[i], ak[i] = v, a
-        return vk, ak
+    def with_state(self, k: int, i: int, q: float, v: float, a: float) -> PassingState:
+        """The passing state at waypoint k with joint i's replaced."""
+        state = tuple(x.copy() for x in self.state(k))
+        state[0][i], state[1][i], state[2][i] = q, v, a
+        return state
 
-    def trial(self, k: int, i: int, v: float, a: float) -> float:
-        """Time of the two segments around waypoint k with joint i passing it at (v, a)."""
-        vk, ak = self.with_state(k, i, v, a)
-        return self.estimate(k - 1, self.v[k - 1], self.a[k - 1], vk, ak) + self.estimate(
-            k, vk, ak, self.v[k + 1], self.a[k + 1]
-        )
+    def trial(self, k: int, i: int, q: float, v: float, a: float) -> float:
+        """Time of the two segments around waypoint k with joint i passing it at (q, v, a)."""
+        here = self.with_state(k, i, q, v, a)
+        return self.estimate(k - 1, self.state(k - 1), here) + self.estimate(k, here, self.state(k + 1))
 
-    def line(self, k: int, i: int, line: str) -> tuple[float, float, Callable[[float], tuple[float, float]]]:
-        """The interval of a line search and the map from its parameter to (v, a).
+    def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
+        """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
 
         A passing state must let both segments keep their limits: |a| <= a_max and
         |v| + a^2 / (2 j_max) <= v_max (the velocity it reaches when a returns to 0).
-        A reversing joint passes at rest, accelerating the way it leaves.
+        Either sign is allowed: a joint may pass a waypoint it reverses at in motion, overshooting it.
+        Its position stays within `allowed` of the waypoint (less `MARGIN`, room for rounding).
         """
         vel, acc, jerk = (c[k, i] for c in self.caps)
-        s = self.direction[k, i]
-        v, a = self.v[k, i], self.a[k, i]
+        q, v, a = (x[i] for x in self.state(k))
+        if line == "q":
+            w, off = self.base.waypoints[k, i], self.allowed[k, i] * (1.0 - MARGIN)  # inside, after rounding
+            return w - off, w + off, q, lambda x: (x, v, a)
         if line == "v":
-            return 0.0, max(vel - a * a / (2.0 * jerk), 0.0), lambda x: (s * x, a)
+            reach = max(vel - a * a / (2.0 * jerk), 0.0)
+            return -reach, reach, v, lambda x: (q, x, a)
         reach = min(acc, float(np.sqrt(2.0 * jerk * max(vel - abs(v), 0.0))))
-        if self.kind[k, i] == REVERSE:
-            return 0.0, reach, lambda x: (v, s * x)
-        return -reach, reach, lambda x: (v, x)
+        return -reach, reach, a, lambda x: (q, v, x)
 
     def improve(self, k: int, i: int, line: str) -> bool:
-        """Line-search one coordinate (a grid, then refinement around its best point); keep a gain."""
-        low, high, point = self.line(k, i, line)
+        """Line-search one coordinate (a grid, then refinement around its best point or, with none better,
+        around where it is); keep a gain."""
+        low, high, now, point = self.line(k, i, line)
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
         tried: set[float] = set()
@@ -579,22 +596,20 @@ class PassingSearch:
             consider(x)
         step = (high - low) / (GRID - 1)
         for _ in range(REFINE):
-            if best_x is None:
-                return False
             step /= 3.0
-            centre = best_x
+            centre = now if best_x is None else best_x
             consider(centre - step)
             consider(centre + step)
         return best_x is not None and self.accept(k, i, *point(best_x), current)
 
-    def accept(self, k: int, i: int, v: float, a: float, current: float) -> bool:
+    def accept(self, k: int, i: int, q: float, v: float, a: float, current: float) -> bool:
         """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
-        vk, ak = self.with_state(k, i, v, a)
-        t0, p0, o0 = self.build(k - 1, self.v[k - 1], self.a[k - 1], vk, ak)
-        t1, p1, o1 = self.build(k, vk, ak, self.v[k + 1], self.a[k + 1])
+        here = self.with_state(k, i, q, v, a)
+        t0, p0, o0 = self.build(k - 1, self.state(k - 1), here)
+        t1, p1, o1 = self.build(k, here, self.state(k + 1))
         if not t0 + t1 < current - EPS:
             return False
-        self.v[k], self.a[k] = vk, ak
+        self.q[k], self.v[k], self.a[k] = here
         self.time[k - 1], self.time[k] = t0, t1
         self.pieces[k - 1], self.pieces[k] = p0, p1
         self.own[k - 1], self.own[k] = o0, o1
@@ -606,7 +621,7 @@ class PassingSearch:
         t = np.array([rest.t[k] if p is None else p.t for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
         j = np.array([rest.j[k] if p is None else p.j for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
         start = np.concatenate([[0.0], np.cumsum(self.time)[:-1]]) if len(self.time) else np.zeros(0)
-        return Motions(start, self.time.copy(), self.base.waypoints[:-1], self.v[:-1], self.a[:-1], t, j)
+        return Motions(start, self.time.copy(), self.q[:-1].copy(), self.v[:-1], self.a[:-1], t, j)
 
 
 def plan_through(
@@ -614,24 +629,30 @@ def plan_through(
     limits: SegmentLimits,
     position_limits: tuple[np.ndarray, np.ndarray],
     accept: Callable[[State], bool] | None = None,
+    allowed: np.ndarray | None = None,
 ) -> ContinuousTrajectory:
     """The fastest motion the search finds that passes exactly through `base`'s waypoints, at rest at both ends.
 
     `base` is the point-to-point trajectory it starts from and is never slower than;
-    `accept`, if given, must approve every segment motion (the torque check).
+    `accept`, if given, must approve every segment motion (the torque check). With `allowed`
+    (n_points, n_joints) rad, the search then also moves each passing position within it of its
+    waypoint: a zone plan whose segments follow each other.
     """
     waypoints = base.waypoints
     search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base)
     search.run()
+    if allowed is not None:
+        search.allowed = allowed
+        search.run()
     motions = search.motions()
     return ContinuousTrajectory(
         joint_names=base.joint_names,
         waypoints=waypoints,
         limits=limits,
-        blend="through",
+        blend="through" if allowed is None else "zone",
         motions=motions,
         waypoint_times=np.concatenate([[0.0], np.cumsum(motions.duration)]),
-        tolerance=np.zeros_like(waypoints),
+        tolerance=np.zeros_like(waypoints) if allowed is None else allowed,
     )
 
 
@@ -647,7 +668,8 @@ def plan_continuous(
 ) -> ContinuousTrajectory:
     """A continuous trajectory through `waypoints` (n_points, n_joints) under per-segment `limits`.
 
-    `blend` is "through" (exact passage) or "zone" (within `zone`); `base` defaults to
+    `blend` is "through" (exact passage) or "zone" (within `zone`: the faster of corners rounded
+    rest-to-rest and the through search carried on with passing positions free within the zone); `base` defaults to
     the proposed point-to-point trajectory, which the result is never slower than.
     """
     from ptp_tui.zone import plan_zone
@@ -658,11 +680,13 @@ def plan_continuous(
     n_j = waypoints.shape[1]
     bounds = position_limits or (np.full(n_j, -np.inf), np.full(n_j, np.inf))
     base = base if base is not None else plan(waypoints, limits, joint_names, "proposed")
+    if blend == "zone" and zone is None:
+        raise PtpError("zone blending needs a tolerance (rad per joint, or a fraction of the segment)")
     if blend == "through":
         return plan_through(base, limits, bounds, accept)
-    if zone is None:
-        raise PtpError("zone blending needs a tolerance (rad per joint, or a fraction of the segment)")
-    return plan_zone(base, limits, bounds, zone, accept)
+    shifted = plan_through(base, limits, bounds, accept, zone.allowed(waypoints))
+    rounded = plan_zone(base, limits, bounds, zone, accept)
+    return rounded if rounded.total_time < shifted.total_time else shifted
 
 
 def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, blend: str, zone: Zone | None) -> ContinuousTrajectory:

@@ -30,12 +30,12 @@ RUN_COLUMNS = {
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
 }
 # Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
-# start, duration, start velocity and acceleration, 7 phase durations and jerks per joint), and at the
+# start, duration, start position, velocity and acceleration, 7 phase durations and jerks per joint), and at the
 # waypoint the segment ends on, the velocity and acceleration it is passed with, the deviation left
 # there (zone blending) and the deviation allowed.
 CONTINUOUS_COLUMNS = {
     "blend": pl.String, "motion_start": pl.Float64, "motion_duration": pl.Float64,
-    "motion_qd0": pl.Float64, "motion_qdd0": pl.Float64,
+    "motion_q0": pl.Float64, "motion_qd0": pl.Float64, "motion_qdd0": pl.Float64,
     "phase_durations": pl.List(pl.Float64), "phase_jerks": pl.List(pl.Float64),
     "qd_end": pl.Float64, "qdd_end": pl.Float64, "deviation_end": pl.Float64, "tolerance_end": pl.Float64,
 }
@@ -224,7 +224,7 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict
         "start_time": np.repeat(traj.start_times, n_j), "duration": np.repeat(traj.durations, n_j),
         "blend": [traj.blend] * rows,
         "motion_start": np.repeat(m.start, n_j), "motion_duration": np.repeat(m.duration, n_j),
-        "motion_qd0": m.v0.ravel(), "motion_qdd0": m.a0.ravel(),
+        "motion_q0": m.p0.ravel(), "motion_qd0": m.v0.ravel(), "motion_qdd0": m.a0.ravel(),
         "phase_durations": m.t.reshape(rows, -1).tolist(), "phase_jerks": m.j.reshape(rows, -1).tolist(),
         "qd_end": passing.qd[1:].ravel(), "qdd_end": passing.qdd[1:].ravel(),
         "deviation_end": traj.deviation[1:].ravel(), "tolerance_end": traj.tolerance[1:].ravel(),
@@ -247,7 +247,8 @@ def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
         return np.array(frame[col].to_list(), float).reshape(n_s, n_j, -1)
 
     start, duration = first["motion_start"].to_numpy(), first["motion_duration"].to_numpy()
-    motions = Motions(start, duration, grid("q_start"), grid("motion_qd0"), grid("motion_qdd0"),
+    written = "motion_q0" in frame.columns and frame["motion_q0"].null_count() == 0  # older results: q_start
+    motions = Motions(start, duration, grid("motion_q0" if written else "q_start"), grid("motion_qd0"), grid("motion_qdd0"),
                       phases("phase_durations"), phases("phase_jerks"))
     return ContinuousTrajectory(
         joint_names=tuple(frame["joint"][:n_j].to_list()),

@@ -299,7 +299,8 @@ def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.n
     (exact for the piecewise-cubic motion of a jerk-limited profile), so a continuous
     motion shows only rounding; the jump is checked against `tolerance` * (1 + |x|), plus
     what the rounding of the sample times themselves (a few ulp of t) makes of the next
-    derivative: a 7e5 rad/s^3 jerk at t = 16 s moves qdd by 5e-9 rad/s^2 per 2 ulp.
+    derivative: a 7e5 rad/s^3 jerk at t = 16 s moves qdd by 5e-9 rad/s^2 per 2 ulp. A trajectory that
+    places its phase boundaries only to within `time_rounding` s (its sums of phase times) adds that.
     """
     bounds = traj.phase_times()
     bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
@@ -309,8 +310,9 @@ def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.n
     for order, name in enumerate(CONTINUITY):
         jump = _extrapolate(right, order, -EDGE) - _extrapolate(left, order, EDGE)
         slope = np.maximum(np.abs((left.qd, left.qdd, left.qddd)[order]), np.abs((right.qd, right.qdd, right.qddd)[order]))
-        timing = 8.0 * np.finfo(float).eps * (1.0 + np.abs(bounds))[:, None] * slope
-        allowed = tolerance * (1.0 + np.abs(_extrapolate(left, order, EDGE))) + timing
+        rounding = 8.0 * np.finfo(float).eps * (1.0 + np.abs(bounds)) + getattr(traj, "time_rounding", 0.0)
+        size = np.maximum(np.abs(_extrapolate(left, order, EDGE)), np.abs(_extrapolate(right, order, -EDGE)))
+        allowed = tolerance * (1.0 + size) + rounding[:, None] * slope
         out[name] = _worst(jump, allowed, np.abs(jump) / allowed, bounds, seg, n_seg)
     return out
 

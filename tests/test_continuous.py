@@ -306,4 +306,4 @@ def test_readme_continuous_example_runs(tmp_path, monkeypatch, capsys):
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     monkeypatch.chdir(ROOT)
     exec(compile(code, "README.md", "exec"), {})
-    assert capsys.readouterr().out.startswith("3.7197 s, 3.6377 s")
+    assert capsys.readouterr().out.startswith("3.3009 s, 3.2805 s")
