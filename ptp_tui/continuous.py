@@ -31,6 +31,7 @@ from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory, plan
 from ptp_tui.profile import plan_profiles
 from ptp_tui.robot import Robot
+from ptp_tui.verify import TOLERANCE
 
 if TYPE_CHECKING:
     from ptp_tui.zone import Zone
@@ -45,7 +46,7 @@ GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
-TORQUE_SHARE = 1.0 - 1e-3  # of rated torque: what candidate segments may use, leaving room between samples
+TORQUE_SHARES = (1.0 - 1e-3, 0.99)  # of rated torque: what candidate segments may use, leaving room between samples
 
 PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
 SLOWEST = 1e-3  # a joint of a rest-to-rest segment is slowed to at most this fraction of its own speed
@@ -694,18 +695,26 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
 
     With a dynamic model the search starts from the torque-safe point-to-point
     trajectory, plans each segment under the limits that one slowed it to, and accepts
-    only segments within `TORQUE_SHARE` of rated torque.
+    only segments within a share (`TORQUE_SHARES`) of rated torque. The result is then
+    confirmed with verification's own samples and torque model (`torque_safe.torque_use`):
+    if any sample exceeds rated torque the search runs again at the next, smaller share, and
+    if none passes, the torque-safe point-to-point motion (which passed that check) is kept.
     """
     base = plan(positions, limits, robot.joint_names, "proposed")
-    accept = None
-    if robot.has_dynamics and all(j.rated_torque is not None for j in robot.joints):
-        from ptp_tui.torque_safe import torque_safe
+    if not (robot.has_dynamics and all(j.rated_torque is not None for j in robot.joints)):
+        return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, base)
+    from ptp_tui.torque_safe import torque_safe, torque_use
 
-        safe = torque_safe(robot, base, limits)
-        base = safe.trajectory
-        limits = SegmentLimits(*(x * safe.factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
-        accept = torque_within(robot, TORQUE_SHARE)
-    return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, base, accept)
+    safe = torque_safe(robot, base, limits)
+    limits = SegmentLimits(*(x * safe.factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
+    rated = np.array([j.rated_torque for j in robot.joints])
+    for share in TORQUE_SHARES:
+        accept = torque_within(robot, share)
+        traj = plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory, accept)
+        if np.all(torque_use(robot, traj, rated) <= 1.0 + TOLERANCE):
+            return traj
+    return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
+                           lambda state: False)
 
 
 def torque_within(robot: Robot, share: float) -> Callable[[State], bool]:
