@@ -29,6 +29,7 @@ from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
+CHUNK = 65536  # samples evaluated at once when checking torque
 
 
 @dataclass(frozen=True)
@@ -152,8 +153,9 @@ def torque_use(
         keep = np.isin(seg, segments)
         t, seg = t[keep], seg[keep]
     use = np.zeros(traj.n_segments)
-    if t.size:
-        np.maximum.at(use, seg, (np.abs(joint_torques(robot, traj.evaluate(t))) / rated).max(axis=1))
+    for start in range(0, t.size, CHUNK):  # in chunks: a long motion's samples need not all be in memory at once
+        part = slice(start, start + CHUNK)
+        np.maximum.at(use, seg[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
     return use
 
 
