@@ -12,12 +12,13 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from conftest import ROOT
 from ptp_tui.api import plan_robot
+from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.robot import load_robot
 from ptp_tui.verify import check_times, verify
@@ -65,7 +66,11 @@ def test_continuous_plans_with_a_payload_verify_and_stay_within_rated_torque(loa
     n = data.draw(st.integers(3, 5))
     fractions = data.draw(hnp.arrays(float, (n, robot.n_joints), elements=st.floats(0.1, 0.9)))
     waypoints = low + fractions * (high - low)
+    try:
+        limits = segment_limits(robot, waypoints)
+    except PtpError:  # 5 kg is more than the arm holds stretched out: such waypoints are refused, not planned
+        assume(False)
     traj = plan_robot(robot, waypoints, "continuous")
-    report = verify(traj, robot, segment_limits(robot, waypoints))
+    report = verify(traj, robot, limits)
     assert report.ok, [(v.quantity, v.joint, v.segment, v.utilisation) for v in report.violations()[:5]]
     assert independent_torque_use(robot, traj) <= 1.0 + 1e-9
