@@ -241,7 +241,8 @@ def test_a_full_disk_keeps_the_earlier_export_whole_and_leaves_no_partial_file(p
     monkeypatch.setattr(ros2, "write_json", full_disk)
     result = export(folder, "--format", "ros2", "--rate", 250, "--out", tmp_path, "--force")
     assert result.exit_code == 1
-    assert result.output == f"error: {tmp_path}: cannot write the exports: No space left on device\n"
+    path = tmp_path / "table6.proposed.trajectory.json"
+    assert result.output == f"error: cannot write results: {path}: No space left on device\n"
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before  # old files whole, no temporary left
 
 

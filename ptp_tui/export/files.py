@@ -43,10 +43,7 @@ def write_export(plan: Plan, fmt: str, rate: float | None, degrees: bool, force:
     no file is replaced without --force."""
     check_targets([path for _, paths in plan for path in paths], force)
     for item, paths in plan:
-        try:
-            replace_all(dict(zip(paths, _writers(item, fmt, rate, degrees))))
-        except OSError as exc:
-            raise PtpError(f"{paths[0].parent}: cannot write the exports: {exc.strerror or exc}") from None
+        replace_all(dict(zip(paths, _writers(item, fmt, rate, degrees))))  # a write error names the file
     return [path for _, paths in plan for path in paths]
 
 

@@ -34,10 +34,7 @@ def write_plots(plan: Plan, quantity: str, degrees: bool, force: bool) -> list[P
     check_targets([path for *_, paths in plan for path in paths], force)
     for item, joints, (png, svg) in plan:
         fig = figure(item, quantity, joints, degrees)
-        try:
-            replace_all({png: lambda tmp: fig.savefig(tmp, format="png"), svg: lambda tmp: _svg(fig, tmp)})
-        except OSError as exc:
-            raise PtpError(f"{png.parent}: cannot write the plots: {exc.strerror or exc}") from None
+        replace_all({png: lambda tmp: fig.savefig(tmp, format="png"), svg: lambda tmp: _svg(fig, tmp)})
     return [path for *_, paths in plan for path in paths]
 
 
