@@ -461,29 +461,36 @@ def tui(
     blend: BlendOpt = "through",
     tolerance: ToleranceOpt = None,
     degrees: Annotated[bool, typer.Option("--degrees", help="The file's angles are in degrees.")] = False,
+    torque_safe: Annotated[
+        bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
+    ] = False,
 ) -> None:
     """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
     from ptp_tui.api import METHODS
     from ptp_tui.robot import load_robot
+    from ptp_tui.tui import has_terminal
     from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
     from ptp_tui.waypoints import read_waypoints
 
     methods = tuple(check_methods(method or list(METHODS)))
-    zone = check_blend(list(methods), blend, tolerance)
+    check_blend(list(methods), blend, tolerance)
     if path is not None and not path.exists():
         fail(f"{path}: no such results folder or waypoint file", 1)
+    if path is not None and path.is_dir() and robot is not None:
+        fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
+    if path is not None and not path.is_dir() and robot is None:
+        fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
+    if not has_terminal():
+        fail("ptp tui needs a terminal (stdin and stdout are not one); for scripts and cron use `ptp plan`", 2)
     session = Session()
     if path is not None and path.is_dir():
-        if robot is not None:
-            fail(f"{path} is a results folder; --robot applies to a waypoint file", 2)
         guarded(1, lambda: session.add_results(path))
     else:
-        if path is not None and robot is None:
-            fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
         source = EXAMPLE if path is None else path
         bot = guarded(2, lambda: load_robot(robot or EXAMPLE_ROBOT))
         points = guarded(1, lambda: read_waypoints(source, bot.joint_names, bot.position_limits, degrees, bot.prismatic))
-        guarded(2, lambda: session.add_plans(str(source), points.positions, bot, config, methods, accel, blend, zone))
+        plan = (str(source), points.positions, bot, config, methods, accel, blend, tolerance, torque_safe)
+        guarded(2, lambda: session.add_plans(*plan, later=True))  # the slow methods plan on screen
     from ptp_tui.tui.app import PtpApp
 
     PtpApp(session).run()

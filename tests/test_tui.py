@@ -141,9 +141,9 @@ def test_continuous_run_keeps_its_zone_through_whatif(paper6):
 
     session = Session()
     zone = Zone(radians=(0.05,))
-    session.add_waypoints(TABLE6, paper6, "C", ("continuous",), blend="zone", zone=zone)
+    session.add_waypoints(TABLE6, paper6, "C", ("continuous",), blend="zone", tolerance="0.05")
     run = session.change(0, config="B")
-    assert run.blend == "zone" and run.zone is zone and run.trajectory.blend == "zone"
+    assert run.blend == "zone" and run.zone == zone and run.tolerance == "0.05" and run.trajectory.blend == "zone"
     expected = plan_robot(paper6, run.trajectory.waypoints, "continuous", "B", blend="zone", zone=zone)
     np.testing.assert_array_equal(run.trajectory.durations, expected.durations)
     assert np.abs(run.trajectory.deviation).max() <= 0.05 + 1e-12
@@ -404,13 +404,15 @@ def test_every_view_renders_at_80x24_and_160x48_and_follows_a_resize(puma):
         (["tui", str(ROOT / "jobs"), "-r", "paper6"], 2, "--robot applies to a waypoint file"),
     ],
 )
-def test_tui_command_reports_bad_input_before_starting(args, code, words):
+def test_tui_command_reports_bad_input_before_starting(args, code, words, monkeypatch):
+    monkeypatch.setattr("ptp_tui.tui.has_terminal", lambda: True)
     result = runner.invoke(cli, args)
     assert result.exit_code == code
     assert words in result.output
 
 
-def test_tui_command_on_a_folder_without_results(tmp_path):
+def test_tui_command_on_a_folder_without_results(tmp_path, monkeypatch):
+    monkeypatch.setattr("ptp_tui.tui.has_terminal", lambda: True)
     result = runner.invoke(cli, ["tui", str(tmp_path)])
     assert result.exit_code == 1 and "no segments*.parquet under it" in result.output
 

@@ -14,6 +14,8 @@ def example(monkeypatch):
     monkeypatch.chdir(ROOT)
     session = Session()
     session.add_waypoints("jobs/table6.csv", "paper6", "C")
+    for run in session.runs:
+        run.checked  # verified before the app starts: no worker races the snapshot
     return PtpApp(session)
 
 
@@ -27,5 +29,5 @@ def test_plot_of_one_joint_with_its_limits(snap_compare, example):
 
 
 def test_whatif_after_changing_the_configuration(snap_compare, example):
-    example.session.change(0, config="A")
+    example.session.change(0, config="A").checked
     assert snap_compare(example, press=["5"], terminal_size=(80, 24))

@@ -7,12 +7,15 @@ tells each view to show it; the views format, the session plans.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable
 
 from rich.text import Text
+from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
+from textual.worker import get_current_worker
 
 from ptp_tui.api import METHODS
 from ptp_tui.errors import PtpError
@@ -50,10 +53,11 @@ class PtpApp(App[None]):
         Binding("a", "quantity('acceleration')", "acceleration", group=PLOT),
         Binding("k", "quantity('jerk')", "jerk", group=PLOT),
         Binding("t", "quantity('torque')", "torque", group=PLOT),
+        Binding("z", "zoom", "zoom", group=PLOT),
         Binding("j", "joint(1)", "Joint"),
         Binding("J", "joint(-1)", "Joint", show=False),
         Binding("w", "view('whatif-view')", "What-if", show=False),
-        Binding("r", "reset", "Reset", show=False),
+        Binding("r", "reset", "Reset", show=False, priority=True),  # whatever has focus (no field takes an r)
         Binding("s", "save", "Save"),
         Binding("o", "open", "Open"),
         *(Binding(str(i + 1), f"view('{v}')", v, show=False) for i, v in enumerate(VIEWS)),
@@ -66,18 +70,17 @@ class PtpApp(App[None]):
         self.segment = 0  # index of the chosen segment of that run
         self.quantity = "velocity"
         self.joint: int | None = None  # None: every joint
+        self.zoom = False  # the plot shows the chosen segment only
         self.compared: tuple[Run, list[Run]] | None = None  # the last comparison and the run it is of
-        self.shown_torque = False  # whether the footer offers the torque plot
+        self.busy: dict[str, str] = {}  # what the workers are doing now, by worker group
 
     @property
     def run_now(self) -> Run:
         return self.session.runs[self.current]
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """Offer the torque plot only for robots with a dynamic model."""
-        if action == "quantity" and parameters == ("torque",):
-            return self.run_now.has_torque
-        return True
+        """`r` is a priority key: on a dialog (the open and save prompts) it is the user's typing."""
+        return action != "reset" or self.screen is self.screen_stack[0]
 
     def compose(self) -> ComposeResult:
         yield Header()
@@ -105,6 +108,99 @@ class PtpApp(App[None]):
         for note in self.session.notes:
             self.notify(note, title="could not read", severity="warning", timeout=10)
         self.query_one(RunsTable).focus()
+        self.start_pending()
+
+    # -- workers: planning and verification never block a key -------------------------------
+
+    def set_busy(self, group: str, doing: str | None) -> None:
+        """Show (or, with None, clear) what a worker group is doing, in the context line."""
+        if doing:
+            self.busy[group] = doing
+        else:
+            self.busy.pop(group, None)
+        self.show_context()
+
+    def start_pending(self) -> None:
+        """Plan the first of the methods left for later, unless that is under way."""
+        if self.session.pending and "pending" not in self.busy:
+            plan = self.session.pending[0]
+            self.set_busy("pending", f"planning {Path(plan.args[0]).name} {plan.args[3]}…")
+            self.plan_pending(plan)
+
+    @work(thread=True, group="pending")
+    def plan_pending(self, plan: Callable[[], Run]) -> None:
+        try:
+            run: Run | str = plan()
+        except PtpError as exc:
+            run = str(exc)
+        self.call_from_thread(self.add_planned, run)
+
+    def add_planned(self, run: Run | str) -> None:
+        """Add a run the pending worker planned (or say why it could not be), then plan the next."""
+        self.session.pending.pop(0)
+        self.set_busy("pending", None)
+        if isinstance(run, str):
+            self.notify(run, title="could not plan", severity="error", timeout=10)
+        else:
+            self.session.runs.append(run)
+            self.query_one(RunsTable).show(self.session.runs, self.current)
+        self.start_pending()
+
+    @work(thread=True, exclusive=True, group="verify")
+    def verify_run(self, run: Run) -> None:
+        """Verify `run` (seconds on a long motion); the screen shows it when done, if it is still chosen."""
+        self.call_from_thread(self.set_busy, "verify", "")
+        run.checked  # computed and kept on the run
+        if not get_current_worker().is_cancelled:
+            self.call_from_thread(self.verified, run)
+
+    def verified(self, run: Run) -> None:
+        if run is self.run_now:
+            self.show_segment()
+
+    @work(thread=True, exclusive=True, group="replan")
+    def replan(self, index: int, run: Run, changes: dict) -> None:
+        """Re-plan run `index` with the what-if `changes`; a newer request cancels this one's result."""
+        self.call_from_thread(self.set_busy, "replan", "re-planning…")
+        try:
+            after: Run | str = self.session.changed(run, **changes)
+        except PtpError as exc:
+            after = str(exc)
+        if not get_current_worker().is_cancelled:
+            self.call_from_thread(self.replanned, index, run, after)
+
+    def replanned(self, index: int, before: Run, after: Run | str) -> None:
+        """Put the re-planned run in place of `before` (unless it was replaced meanwhile), or show the error."""
+        self.set_busy("replan", None)
+        panel = self.query_one(WhatIfPanel)
+        if isinstance(after, str):
+            panel.show(self.run_now)  # the form back to the run's own values
+            panel.show_error(after)
+            return
+        if self.session.runs[index] is not before:
+            return
+        self.session.runs[index] = after
+        self.query_one(RunsTable).show(self.session.runs, self.current)
+        self.show_run()
+
+    @work(thread=True, exclusive=True, group="compare")
+    def compare(self, index: int, run: Run) -> None:
+        """Plan the other methods of run `index` for the comparison view."""
+        self.call_from_thread(self.set_busy, "compare", "comparing methods…")
+        try:
+            runs: list[Run] | str = self.session.comparison(index)
+        except PtpError as exc:
+            runs = str(exc)
+        if not get_current_worker().is_cancelled:
+            self.call_from_thread(self.compared_runs, run, runs)
+
+    def compared_runs(self, run: Run, runs: list[Run] | str) -> None:
+        self.set_busy("compare", None)
+        if isinstance(runs, str):
+            self.notify(runs, title="comparison", severity="error")
+        elif run is self.run_now:
+            self.compared = (run, runs)
+            self.query_one(CompareTable).show(runs, self.segment)
 
     # -- showing the chosen run and segment ---------------------------------------------
 
@@ -116,7 +212,12 @@ class PtpApp(App[None]):
     def show_run(self) -> None:
         """Refresh the views of the chosen run (its segments, what-if form, comparison)."""
         run = self.run_now
-        self.segment = min(self.segment, run.trajectory.n_segments - 1)
+        try:
+            run.trajectory  # written results are read now, when first shown
+        except PtpError as exc:
+            self.notify(str(exc), title="could not read", severity="error", timeout=10)
+            return
+        self.segment = min(self.segment, run.n_segments - 1)
         self.sub_title = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else ""
         if self.quantity not in quantities(run):
             self.quantity = "velocity"
@@ -124,54 +225,62 @@ class PtpApp(App[None]):
             self.joint = None
         self.query_one(SegmentsTable).show(run, self.segment)
         self.query_one(WhatIfPanel).show(run)
-        if self.shown_torque != run.has_torque:  # the footer offers `t` only where torque can be plotted
-            self.shown_torque = run.has_torque
-            self.refresh_bindings()
+        if not run.is_checked:
+            self.verify_run(run)
         self.show_segment()
 
     def show_segment(self) -> None:
         """Refresh what depends on the chosen segment: context line, joints, plot, comparison."""
         run = self.run_now
-        traj = run.trajectory
         k = self.segment
-        self.query_one("#context", Static).update(
-            Text.assemble(
-                f"{short_source(run.source)} · {run.method}{' (what-if)' if run.original else ''} · "
-                f"{traj.total_time:.4f} s · ",
-                *verdict(run),
-                f"segment {k + 1}/{traj.n_segments}: {traj.durations[k]:.4f} s",
-            )
-        )
+        self.show_context()
         self.query_one(SegmentsTable).move_to(k)
         for table in self.query(JointsTable):
             table.show(run, k)
         for plot in self.query(TrajectoryPlot):
-            plot.draw(run, k, self.quantity, self.joint)
+            plot.draw(run, k, self.quantity, self.joint, self.zoom)
         if self.query_one(TabbedContent).active == "compare-view":
             self.show_comparison()
 
+    def show_context(self) -> None:
+        """The context line: the run, its verdict, the chosen segment, then its source and what is running
+        (it wraps onto a second line on a narrow terminal rather than lose the failing segment)."""
+        run = self.run_now
+        k = self.segment
+        busy = [(f" · {doing}", "italic yellow") for doing in self.busy.values() if doing]
+        self.query_one("#context", Static).update(
+            Text.assemble(
+                f"{run.method}{' (what-if)' if run.original else ''} · {run.total_time:.4f} s · ",
+                *verdict(run),
+                f"segment {k + 1}/{run.n_segments}: {run.trajectory.durations[k]:.4f} s · {short_source(run.source)}",
+                *busy,
+            )
+        )
+
     def show_comparison(self) -> None:
-        """Compare the chosen run with the other methods (planned once per run, then kept)."""
+        """Compare the chosen run with the other methods (planned once per run in a worker, then kept)."""
         run = self.run_now
         if self.compared is None or self.compared[0] is not run:
-            try:
-                self.compared = (run, self.session.comparison(self.current))
-            except PtpError as exc:
-                self.notify(str(exc), title="comparison", severity="error")
-                return
+            self.query_one(CompareTable).clear()
+            self.compare(self.current, run)
+            return
         self.query_one(CompareTable).show(self.compared[1], self.segment)
 
     # -- events from the views ------------------------------------------------------------
 
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
         row = event.cursor_row
-        if event.data_table.id == "runs" and row != self.current:
-            self.current = row
-            self.show_run()
+        if event.data_table.id == "runs":
+            if self.query_one(RunsTable).run_at(row) != self.current:
+                self.current = self.query_one(RunsTable).run_at(row)
+                self.show_run()
         elif event.data_table.id in ("segments", "compare") and row != self.segment:
-            if row < self.run_now.trajectory.n_segments:  # the comparison's last row is the total
+            if row < self.run_now.n_segments:  # the comparison's last row is the total
                 self.segment = row
                 self.show_segment()
+
+    def on_runs_table_turn(self, event: RunsTable.Turn) -> None:
+        self.action_run(event.step)
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         if event.data_table.id == "runs":
@@ -184,18 +293,11 @@ class PtpApp(App[None]):
             self.show_comparison()
 
     def on_what_if_panel_request(self, request: WhatIfPanel.Request) -> None:
-        panel = self.query_one(WhatIfPanel)
-        before = self.run_now
-        try:
-            after = self.session.change(self.current, **request.changes)
-        except PtpError as exc:
-            panel.show_error(str(exc))
+        if self.run_now.robot is None:
+            self.query_one(WhatIfPanel).show_error(f"what-if needs the robot: {self.run_now.note}")
             return
-        if after is before:  # nothing changed (a field left as it was)
-            panel.show_error("")
-            return
-        self.query_one(RunsTable).show(self.session.runs, self.current)
-        self.show_run()
+        self.query_one(WhatIfPanel).show_busy()
+        self.replan(self.current, self.run_now, request.changes)
 
     # -- actions --------------------------------------------------------------------------
 
@@ -211,16 +313,31 @@ class PtpApp(App[None]):
             next(w for w in self.query_one(f"#{view}", TabPane).query("*") if w.focusable).focus()
 
     def action_segment(self, step: int) -> None:
-        self.segment = (self.segment + step) % self.run_now.trajectory.n_segments
+        if self.run_now.n_segments == 1:
+            self.notify("this trajectory has one segment")
+        self.segment = (self.segment + step) % self.run_now.n_segments
         self.show_segment()
 
     def action_run(self, step: int) -> None:
+        if len(self.session.runs) == 1:
+            self.notify("one trajectory is open; o opens more")
         self.current = (self.current + step) % len(self.session.runs)
-        self.query_one(RunsTable).move_to(self.current)
+        self.query_one(RunsTable).show(self.session.runs, self.current)
         self.show_run()
 
     def action_quantity(self, quantity: str) -> None:
+        run = self.run_now
+        if quantity == "torque" and not run.has_torque:
+            why = f"{run.robot.name} has no dynamic model" if run.robot else f"the robot is unknown ({run.note})"
+            self.notify(f"no joint torques to plot: {why}", title="t")
+            return
         self.quantity = quantity
+        self.action_view("plot-view")
+        self.show_segment()
+
+    def action_zoom(self) -> None:
+        """Zoom the plot to the chosen segment, or back out to the whole motion."""
+        self.zoom = not self.zoom
         self.action_view("plot-view")
         self.show_segment()
 
@@ -232,6 +349,9 @@ class PtpApp(App[None]):
         self.show_segment()
 
     def action_reset(self) -> None:
+        if self.run_now.original is None:
+            self.notify("nothing to reset: the trajectory is as opened", title="r")
+            return
         self.session.reset(self.current)
         self.show_runs()
 
@@ -246,15 +366,17 @@ class PtpApp(App[None]):
     def action_open(self) -> None:
         bot = self.run_now.robot
         on = f", planned on {bot.name}" if bot else ""
-        self.push_screen(PathPrompt(f"Open results (a folder) or waypoints (a file{on}):", "", self._open), self._done)
+        prompt = PathPrompt(f"Open results (a folder) or waypoints (a file{on}):", "", self._open, degrees=True)
+        self.push_screen(prompt, self._done)
 
-    def _save(self, folder: str) -> str:
+    def _save(self, folder: str, degrees: bool = False) -> str:
         if not folder:
             raise PtpError("give a folder to save into")
         return f"wrote {self.session.save(self.current, folder)}"
 
-    def _open(self, path: str) -> str:
-        """Open results (a folder) or plan a waypoint file on the chosen run's robot; choose the first new run."""
+    def _open(self, path: str, degrees: bool = False) -> str:
+        """Open results (a folder) or plan a waypoint file (in degrees or rad) on the chosen run's robot with
+        its settings; choose the first new run."""
         if not path:
             raise PtpError("give a results folder or a waypoint file")
         before, notes = len(self.session.runs), len(self.session.notes)
@@ -267,11 +389,14 @@ class PtpApp(App[None]):
             if run.robot is None:
                 raise PtpError(f"{path}: no robot to plan it on ({run.note}); start with `ptp tui {path} --robot R`")
             added = self.session.add_waypoints(
-                path, run.robot, run.config, METHODS, run.accel, blend=run.blend, zone=run.zone
+                path, run.robot, run.config, METHODS, run.accel, degrees, run.blend, run.tolerance, run.torque_safe,
+                later=True,
             )
         self.current = before
         self.show_runs()
-        return f"opened {len(added)} trajectories from {path}"
+        self.start_pending()
+        more = f", {len(self.session.pending)} more planning" if self.session.pending else ""
+        return f"opened {len(added)} trajectories from {path}{more}"
 
     def _done(self, message: str | None) -> None:
         if message:

@@ -1,8 +1,10 @@
 """Written results for the TUI: every segments*.parquet under a folder, read back as exact trajectories.
 
 This is the one place that knows the output layout (`ptp plan --out` writes one
-segments.parquet; a batch folder may hold many, in subfolders), so a layout change
-is made here only.
+segments.parquet; a batch folder holds one segments part per input and a runs.parquet
+listing them), so a layout change is made here only. A batch is listed from its
+runs.parquet alone and each trajectory is read when it is first shown: a folder of
+10,000 inputs opens at once.
 """
 
 from __future__ import annotations
@@ -16,16 +18,32 @@ from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.planner import Trajectory
 
 PATTERN = "segments*.parquet"
+RUNS = "runs.parquet"
+EXTRA_COLUMNS = ("blend", "tolerance", "torque_safe")  # what runs.parquet adds to the segments' RUN_COLUMNS
 
 
 @dataclass(frozen=True)
 class Written:
-    """One (source, method) trajectory read from a segments file, with the parameters it was planned with."""
+    """One (source, method) trajectory of a segments file, with the parameters it was planned with; its
+    trajectory is read from `file` by `load` unless it is already here."""
 
     source: str
-    trajectory: Trajectory | ContinuousTrajectory
-    run: dict[str, Any]  # results.RUN_COLUMNS values, None where the file lacks them
+    method: str
+    run: dict[str, Any]  # results.RUN_COLUMNS and EXTRA_COLUMNS values, None where unknown
     file: Path
+    n_segments: int
+    total_time: float
+    trajectory: Trajectory | ContinuousTrajectory | None = None
+
+    def load(self) -> Trajectory | ContinuousTrajectory:
+        """The exact trajectory, read from its segments file (a PtpError names the file if it cannot be)."""
+        if self.trajectory is not None:
+            return self.trajectory
+        import polars as pl
+
+        for w in read_file(self.file, pl.col("source") == self.source, pl.col("method") == self.method):
+            return w.trajectory
+        raise PtpError(f"{self.file}: holds no segments of {self.source} {self.method} (runs.parquet lists them)")
 
 
 def segment_files(folder: Path) -> list[Path]:
@@ -42,27 +60,63 @@ def segment_files(folder: Path) -> list[Path]:
 
 
 def read_results(folder: Path) -> tuple[list[Written], list[str]]:
-    """Every trajectory under `folder`, and one problem line per file that could not be read."""
+    """Every trajectory under `folder` (batch parts listed from their runs.parquet, unread), and one problem
+    line per file that could not be read."""
     written: list[Written] = []
     problems: list[str] = []
-    for file in segment_files(folder):
+    files = segment_files(folder)
+    listed: set[Path] = set()
+    for runs in sorted({f.parent / RUNS for f in files if (f.parent / RUNS).is_file()}):
         try:
-            written.extend(read_file(file))
+            entries = list_batch(runs, set(files))
         except PtpError as exc:
             problems.append(str(exc))
+            continue
+        written.extend(entries)
+        listed.update(w.file for w in entries)
+    for file in files:
+        if file not in listed:
+            try:
+                written.extend(read_file(file))
+            except PtpError as exc:
+                problems.append(str(exc))
     if not written:
         raise PtpError("; ".join(problems))
     return written, problems
 
 
-def read_file(file: Path) -> list[Written]:
-    """The trajectories of one segments file, in the order they were written."""
+def list_batch(runs: Path, files: set[Path]) -> list[Written]:
+    """The successful runs a batch's runs.parquet lists whose segments part is there, unread."""
+    import polars as pl
+
+    from ptp_tui.jobs import part_name
+    from ptp_tui.results import RUN_COLUMNS
+
+    try:
+        frame = pl.read_parquet(runs)
+    except Exception as exc:  # polars raises several types for unreadable files
+        raise PtpError(f"{runs}: not a readable parquet file: {exc}") from None
+    wanted = ("source", "method", "status", "n_segments", "total_time")
+    if any(c not in frame.columns for c in wanted):
+        raise PtpError(f"{runs}: not a runs table (needs columns {', '.join(wanted)})")
+    keys = [c for c in (*RUN_COLUMNS, *EXTRA_COLUMNS) if c in frame.columns]
+    out = []
+    for row in frame.filter(pl.col("status") == "ok").iter_rows(named=True):
+        file = runs.parent / f"segments-{part_name(row['source'])}.parquet"
+        if file in files:
+            run = {c: row.get(c) for c in keys}
+            out.append(Written(row["source"], row["method"], run, file, row["n_segments"], row["total_time"]))
+    return out
+
+
+def read_file(file: Path, *where: Any) -> list[Written]:
+    """The trajectories of one segments file (the rows `where` selects), in the order they were written."""
     import polars as pl
 
     from ptp_tui.results import RUN_COLUMNS, SEGMENT_SCHEMA, trajectory_from_segments
 
     try:
-        frame = pl.read_parquet(file)
+        frame = pl.scan_parquet(file).filter(*where).collect() if where else pl.read_parquet(file)
     except Exception as exc:  # polars raises several types for unreadable files
         raise PtpError(f"{file}: not a readable parquet file: {exc}") from None
     missing = [c for c in SEGMENT_SCHEMA if c not in RUN_COLUMNS and c not in frame.columns]
@@ -71,7 +125,8 @@ def read_file(file: Path) -> list[Written]:
     if frame.is_empty():
         raise PtpError(f"{file}: holds no segments")
     out = []
-    for (source, _), group in frame.partition_by("source", "method", maintain_order=True, as_dict=True).items():
+    for (source, method), group in frame.partition_by("source", "method", maintain_order=True, as_dict=True).items():
         run = {c: (group[c][0] if c in group.columns else None) for c in RUN_COLUMNS}
-        out.append(Written(str(source), trajectory_from_segments(group), run, file))
+        traj = trajectory_from_segments(group)
+        out.append(Written(str(source), str(method), run, file, traj.n_segments, traj.total_time, traj))
     return out

@@ -1,19 +1,24 @@
 """The plot panel: one quantity of one joint or all joints against time, with limit lines.
 
-`curves` and `limit_lines` prepare plain arrays from a run (tested without a
-terminal); `TrajectoryPlot` draws them with plotext through textual-plotext.
+`curves`, `limit_lines` and `zoom_window` prepare plain arrays from a run (tested
+without a terminal); `TrajectoryPlot` draws them with plotext through textual-plotext.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.containers import Vertical
+from textual.widgets import Static
 from textual_plotext import PlotextPlot
 
 from ptp_tui.tui.session import Run
 
 QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 UNITS = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "jerk": "rad/s³", "torque": "N m"}
-COLORS = ("blue", "green", "red", "cyan", "magenta", "yellow", "orange", "gray")
+# Six colours told apart on dark terminals and by colour-blind readers (Okabe and Ito's palette, RGB).
+COLORS = ((86, 180, 233), (230, 159, 0), (0, 158, 115), (240, 228, 66), (213, 94, 0), (204, 121, 167))
 HIGHLIGHT = "white"
 SAMPLES = 800  # points across the whole trajectory, on top of every phase boundary
 
@@ -57,33 +62,61 @@ def limit_lines(run: Run, quantity: str, joint: int) -> list[tuple[np.ndarray, n
     return [(t, level), (t, -level)]
 
 
-class TrajectoryPlot(PlotextPlot):
-    """One quantity against time; the chosen segment between two vertical lines; limits as dotted lines."""
+def zoom_window(run: Run, segment: int, t: np.ndarray, shown: np.ndarray) -> tuple[tuple[float, float], np.ndarray]:
+    """The time span of `segment` and the samples `shown` (n_t, n) inside it, to scale a zoomed plot."""
+    start, end = run.trajectory.waypoint_times[segment], run.trajectory.waypoint_times[segment + 1]
+    inside = (t >= start) & (t <= end)
+    return (float(start), float(end)), shown[inside] if inside.any() else shown
+
+
+def legend(names: tuple[str, ...], joints: list[int]) -> Text:
+    """One coloured dash and name per plotted joint, drawn above the plot so it never hides a curve."""
+    parts: list[str | tuple[str, str]] = []
+    for i in joints:
+        parts += [("━━ ", "rgb({},{},{})".format(*COLORS[i % len(COLORS)])), names[i], "  "]
+    return Text.assemble(*parts, no_wrap=True, overflow="ellipsis")
+
+
+class Curves(PlotextPlot):
+    """The plotext canvas of a `TrajectoryPlot`."""
+
+
+class TrajectoryPlot(Vertical):
+    """One quantity against time; the chosen segment between two vertical lines (or zoomed to); limits as
+    dotted lines; the legend above the canvas."""
 
     can_focus = True
 
-    def draw(self, run: Run, segment: int, quantity: str, joint: int | None) -> None:
-        """Plot `quantity` of `joint` (None: every joint) along the whole run, highlighting `segment`."""
+    def compose(self) -> ComposeResult:
+        yield Static(classes="legend")
+        yield Curves()
+
+    def draw(self, run: Run, segment: int, quantity: str, joint: int | None, zoom: bool = False) -> None:
+        """Plot `quantity` of `joint` (None: every joint) along the whole run, highlighting (or zoomed to) `segment`."""
         traj = run.trajectory
-        plt = self.plt
+        canvas = self.query_one(Curves)
+        plt = canvas.plt
         plt.clear_figure()
         t, values = curves(run, quantity)
-        joints = range(len(traj.joint_names)) if joint is None else [joint]
+        joints = list(range(len(traj.joint_names))) if joint is None else [joint]
         for i in joints:
             color = COLORS[i % len(COLORS)]
-            plt.plot(t, values[:, i], marker="braille", color=color, label=traj.joint_names[i])
+            plt.plot(t, values[:, i], marker="braille", color=color)
             for lt, lv in limit_lines(run, quantity, i):
-                plt.plot(lt, lv, marker="dot", color=color if joint is None else "red")
-        start, end = traj.waypoint_times[segment], traj.waypoint_times[segment + 1]
-        plt.vline(start, HIGHLIGHT)
-        plt.vline(end, HIGHLIGHT)
-        shown = values[:, list(joints)]
-        if joint is None:  # the curves set the scale; far-away limits of other joints fall outside
-            low, high = float(shown.min()), float(shown.max())
+                plt.plot(lt, lv, marker="dot", color=color)
+        (start, end), near = zoom_window(run, segment, t, values[:, joints])
+        if not zoom:
+            plt.vline(start, HIGHLIGHT)
+            plt.vline(end, HIGHLIGHT)
+            near = values[:, joints]
+        if joint is None or zoom:  # the curves set the scale; far-away limits of other joints fall outside
+            low, high = float(near.min()), float(near.max())
             pad = 0.05 * max(high - low, 1e-12)
             plt.ylim(low - pad, high + pad)
-        plt.xlim(0.0, traj.total_time)
+        plt.xlim(*((start, end) if zoom else (0.0, traj.total_time)))
         who = "all joints" if joint is None else traj.joint_names[joint]
-        plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s")
+        zoomed = " (zoomed, z: whole motion)" if zoom else ""
+        plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s{zoomed}")
         plt.xlabel("t s")
-        self.refresh()
+        self.query_one(Static).update(legend(traj.joint_names, joints))
+        canvas.refresh()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Callable
 
 from rich.console import Group
@@ -10,7 +11,8 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
 from textual.screen import ModalScreen
-from textual.widgets import Input, Label, Static
+from textual.suggester import Suggester
+from textual.widgets import Checkbox, Input, Label, Static
 
 from ptp_tui.errors import PtpError
 
@@ -20,12 +22,13 @@ KEYS = (
     ("{  }", "previous / next trajectory"),
     ("p v a k", "plot position, velocity, acceleration, jerk"),
     ("t", "plot joint torque (robots with a dynamic model)"),
+    ("z", "zoom the plot to the chosen segment, and back"),
     ("j  J", "plot the next / previous joint, then all joints again"),
-    ("w", "what-if: method, configuration, acceleration mode, torque margin, accel time; in a number "
-          "field enter applies, up and down step"),
-    ("r", "undo every what-if change of the trajectory"),
+    ("w", "what-if: method, configuration, acceleration mode, torque margin, accel time, torque-safe, blend, "
+          "tolerance; in a number field enter applies, up and down step within the valid range"),
+    ("r", "undo every what-if change of the trajectory (whatever has focus)"),
     ("s", "save the trajectory into a folder (segments.parquet, samples.parquet, verify.parquet)"),
-    ("o", "open a results folder, or a waypoint file planned on the current robot"),
+    ("o", "open a results folder, or a waypoint file planned on the current robot (tab completes the path)"),
     ("tab", "next table or field of a view"),
     ("?  escape", "this help / close it"),
     ("q", "quit"),
@@ -74,27 +77,72 @@ class HelpScreen(ModalScreen[None]):
             yield Static(help_text())
 
 
+class PathSuggester(Suggester):
+    """Completes a path with the first entry of its folder that starts with what is typed (a folder gets a /)."""
+
+    def __init__(self) -> None:
+        super().__init__(use_cache=False, case_sensitive=True)
+
+    async def get_suggestion(self, value: str) -> str | None:
+        return complete_path(value)
+
+
+def complete_path(value: str) -> str | None:
+    """`value` completed to the first (sorted) file or folder it is the start of; None if there is none."""
+    if not value:
+        return None
+    typed = Path(value).expanduser()
+    folder, start = (typed, "") if value.endswith("/") else (typed.parent, typed.name)
+    try:
+        names = sorted(p.name + ("/" if p.is_dir() else "") for p in folder.iterdir() if p.name.startswith(start))
+    except OSError:
+        return None
+    names = [n for n in names if not n.startswith(".") or start.startswith(".")]
+    return value + names[0][len(start):] if names and names[0] != start else None
+
+
+class PathInput(Input):
+    """A path field: tab takes the completion shown in grey (as right arrow does), else moves on."""
+
+    BINDINGS = [Binding("tab", "complete", "complete", show=False)]
+
+    def __init__(self, value: str, id: str) -> None:
+        super().__init__(value, id=id, suggester=PathSuggester())
+
+    def action_complete(self) -> None:
+        if self._suggestion and self._suggestion != self.value:
+            self.value = self._suggestion
+            self.cursor_position = len(self.value)
+        else:
+            self.screen.focus_next()
+
+
 class PathPrompt(ModalScreen[str | None]):
-    """Ask for a path and run `action` on it; a PtpError stays on screen, success closes with its message."""
+    """Ask for a path (completed as it is typed) and, if `degrees`, whether waypoint angles are in degrees; run
+    `action(path, degrees)`: a PtpError stays on screen, success closes with its message."""
 
     BINDINGS = [Binding("escape", "dismiss", "Cancel")]
 
-    def __init__(self, title: str, default: str, action: Callable[[str], str]) -> None:
+    def __init__(self, title: str, default: str, action: Callable[[str, bool], str], degrees: bool = False) -> None:
         super().__init__()
         self.title_text = title
         self.default = default
         self.action = action
+        self.degrees = degrees
 
     def compose(self) -> ComposeResult:
         with Vertical(id="prompt"):
             yield Label(self.title_text)
-            yield Input(self.default, id="prompt-path")
+            yield PathInput(self.default, id="prompt-path")
+            if self.degrees:
+                yield Checkbox("waypoint angles in degrees (revolute joints)", compact=True, id="prompt-degrees")
             yield Static(id="prompt-error")
-            yield Label("enter: ok   escape: cancel", classes="hint")
+            yield Label("enter: ok   tab or →: complete   escape: cancel", classes="hint")
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
+        degrees = self.degrees and self.query_one("#prompt-degrees", Checkbox).value
         try:
-            message = self.action(event.value.strip())
+            message = self.action(event.value.strip(), degrees)
         except PtpError as exc:
             self.query_one("#prompt-error", Static).update(str(exc))
             return

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cached_property, partial
 from pathlib import Path
 from typing import Any
 
@@ -20,8 +20,9 @@ from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
+from ptp_tui.tui.loader import Written
 from ptp_tui.verify import VerifyReport
-from ptp_tui.zone import Zone
+from ptp_tui.zone import Zone, parse_zone
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "jobs" / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"
@@ -32,22 +33,37 @@ class Run:
     """One trajectory on screen and what it was planned with (robot None: unknown, so no what-if)."""
 
     source: str
-    trajectory: Trajectory | ContinuousTrajectory
+    plan: Trajectory | ContinuousTrajectory | Written  # written results are read when first shown
     robot: Robot | None  # with the run's torque margin and acceleration time
     config: str | None  # tabulated robots' configuration
     accel: str  # acceleration mode of dynamic robots
     blend: str = "through"  # how the continuous method passes waypoints
     zone: Zone | None = None  # the tolerance of zone blending (None: through, or not known)
+    tolerance: str | None = None  # that tolerance as the user wrote it (`--tolerance`)
+    torque_safe: bool = False  # slowed where needed to stay within rated torque (`--torque-safe`)
     original: Run | None = None  # the run as opened, when this one is a what-if change of it
     note: str = ""  # why the robot is unknown
 
+    @cached_property
+    def trajectory(self) -> Trajectory | ContinuousTrajectory:
+        """The exact trajectory (read from its file on first use for written results)."""
+        return self.plan.load() if isinstance(self.plan, Written) else self.plan
+
     @property
     def method(self) -> str:
-        return self.trajectory.method
+        return self.plan.method
+
+    @property
+    def total_time(self) -> float:
+        return self.plan.total_time
+
+    @property
+    def n_segments(self) -> int:
+        return self.plan.n_segments
 
     @property
     def continuous(self) -> bool:
-        return isinstance(self.trajectory, ContinuousTrajectory)
+        return self.method == "continuous"
 
     @property
     def has_torque(self) -> bool:
@@ -63,6 +79,11 @@ class Run:
     @property
     def verification_error(self) -> str:
         return self.checked[1]
+
+    @property
+    def is_checked(self) -> bool:
+        """Whether the verification has run (it may take seconds: the app runs it in a worker)."""
+        return "checked" in self.__dict__
 
     @cached_property
     def checked(self) -> tuple[VerifyReport | None, str]:
@@ -84,6 +105,7 @@ class Run:
         return {
             "method": self.method, "config": self.config, "accel": self.accel,
             "torque_margin": bot.torque_margin if bot else None, "accel_time": bot.accel_time if bot else None,
+            "blend": self.blend, "tolerance": self.tolerance, "torque_safe": self.torque_safe,
         }
 
     def parameters(self) -> dict[str, Any]:
@@ -99,6 +121,7 @@ class Session:
     def __init__(self) -> None:
         self.runs: list[Run] = []
         self.notes: list[str] = []  # problems met while opening, shown once on screen
+        self.pending: list[partial[Run]] = []  # plans left for the app to run in a worker, in order
 
     def add_waypoints(
         self,
@@ -109,14 +132,18 @@ class Session:
         accel: str = "paper",
         degrees: bool = False,
         blend: str = "through",
-        zone: Zone | None = None,
+        tolerance: str | None = None,
+        torque_safe: bool = False,
+        later: bool = False,
     ) -> list[Run]:
-        """Read a waypoint file and plan it on `robot` with each method."""
+        """Read a waypoint file and plan it on `robot` with each method (see `add_plans` for `later`)."""
         from ptp_tui.waypoints import read_waypoints
 
         bot = robot if isinstance(robot, Robot) else load_robot(robot)
         points = read_waypoints(path, bot.joint_names, bot.position_limits, degrees, bot.prismatic)
-        return self.add_plans(str(path), points.positions, bot, config, methods, accel, blend, zone)
+        return self.add_plans(
+            str(path), points.positions, bot, config, methods, accel, blend, tolerance, torque_safe, later
+        )
 
     def add_plans(
         self,
@@ -127,16 +154,46 @@ class Session:
         methods: tuple[str, ...] = METHODS,
         accel: str = "paper",
         blend: str = "through",
-        zone: Zone | None = None,
+        tolerance: str | None = None,
+        torque_safe: bool = False,
+        later: bool = False,
     ) -> list[Run]:
-        """Plan `positions` (n_points, n_joints, rad) on `robot` with each method and add the runs."""
-        config = None if robot.has_dynamics else (config or robot.default_config)
-        runs = [
-            Run(source, plan_robot(robot, positions, m, config, accel, blend, zone), robot, config, accel, blend, zone)
-            for m in methods
-        ]
+        """Plan `positions` (n_points, n_joints, rad) on `robot` with each method and add the runs; with
+        `later`, only the first point-to-point method now (milliseconds) and the others into `pending`."""
+        plans = [partial(self.planned, source, positions, robot, m, config, accel, blend, tolerance, torque_safe)
+                 for m in methods]
+        if later:
+            first = next((i for i, m in enumerate(methods) if m != "continuous"), 0)
+            self.pending.extend(plans[:first] + plans[first + 1:])
+            plans = [plans[first]]
+        runs = [plan() for plan in plans]
         self.runs.extend(runs)
         return runs
+
+    @staticmethod
+    def planned(
+        source: str,
+        positions: np.ndarray,
+        robot: Robot,
+        method: str,
+        config: str | None = None,
+        accel: str = "paper",
+        blend: str = "through",
+        tolerance: str | None = None,
+        torque_safe: bool = False,
+    ) -> Run:
+        """`positions` planned on `robot` with `method`, as a run (the one way the TUI plans)."""
+        config = None if robot.has_dynamics else (config or robot.default_config)
+        zone = parse_zone(tolerance) if blend == "zone" and tolerance is not None else None
+        if method == "continuous" and blend == "zone" and zone is None:
+            raise PtpError("zone blending needs a tolerance: rad (0.01), rad per joint (0.01,0.02,...) or 10%")
+        continuous = method == "continuous"
+        traj = plan_robot(robot, positions, method, config, accel, *((blend, zone) if continuous else ()))
+        if torque_safe and robot.has_dynamics:
+            from ptp_tui.torque_safe import torque_safe_plans
+
+            traj = torque_safe_plans(robot, [traj], config, accel)[0].trajectory
+        return Run(source, traj, robot, config, accel, blend, zone, tolerance, torque_safe and robot.has_dynamics)
 
     def add_results(self, folder: str | Path) -> list[Run]:
         """Read every trajectory written under `folder` and add the runs."""
@@ -151,11 +208,16 @@ class Session:
             if key not in robots:
                 robots[key] = _written_robot(w.run)
             bot, note = robots[key]
-            if bot is not None and bot.joint_names != w.trajectory.joint_names:
+            if bot is not None and w.trajectory is not None and bot.joint_names != w.trajectory.joint_names:
                 theirs = ", ".join(w.trajectory.joint_names)
                 bot, note = None, f"robot {bot.name}'s joints ({', '.join(bot.joint_names)}) are not the results' ({theirs})"
-            blend = getattr(w.trajectory, "blend", "through")
-            runs.append(Run(w.source, w.trajectory, bot, w.run.get("config"), w.run.get("accel") or "paper", blend, note=note))
+            blend = w.run.get("blend") or getattr(w.trajectory, "blend", None) or "through"
+            tolerance = w.run.get("tolerance")
+            zone = parse_zone(tolerance) if blend == "zone" and tolerance else None
+            runs.append(Run(
+                w.source, w, bot, w.run.get("config"), w.run.get("accel") or "paper", blend, zone, tolerance,
+                bool(w.run.get("torque_safe")), note=note,
+            ))
         self.runs.extend(runs)
         return runs
 
@@ -164,14 +226,18 @@ class Session:
 
         Changing nothing keeps the run; changing everything back restores the run as opened.
         """
-        run = self.runs[index]
+        self.runs[index] = self.changed(self.runs[index], **changes)
+        return self.runs[index]
+
+    @staticmethod
+    def changed(run: Run, **changes: Any) -> Run:
+        """What `change` puts in place of `run`, without putting it there (the app plans in a worker)."""
         current = run.settings()
         if all(current.get(key) == value for key, value in changes.items()):
             return run
         original = run.original or run
         new = replan(run, **changes)
-        self.runs[index] = original if new.settings() == original.settings() else replace(new, original=original)
-        return self.runs[index]
+        return original if new.settings() == original.settings() else replace(new, original=original)
 
     def reset(self, index: int) -> Run:
         """Undo every what-if change of run `index`."""
@@ -216,13 +282,21 @@ def replan(
     accel: str | None = None,
     torque_margin: float | None = None,
     accel_time: float | None = None,
+    blend: str | None = None,
+    tolerance: str | None = None,
+    torque_safe: bool | None = None,
 ) -> Run:
     """The run planned again on its waypoints with the given parameters changed."""
+    from ptp_tui.continuous import BLENDS
+
     if run.robot is None:
         raise PtpError(f"{run.source}: what-if needs the robot the results were planned with ({run.note})")
     method = method or run.method
     if method not in METHODS:
         raise PtpError(f"method {method!r} is unknown; expected one of {', '.join(METHODS)}")
+    blend = blend or run.blend
+    if blend not in BLENDS:
+        raise PtpError(f"blend {blend!r} is unknown; expected one of {', '.join(BLENDS)}")
     bot = run.robot
     if torque_margin is not None:
         margin = _number("torque margin", torque_margin)
@@ -234,15 +308,16 @@ def replan(
         if time <= 0.0:
             raise PtpError(f"acceleration time must be positive (seconds), got {time:g}")
         bot = replace(bot, accel_time=time)
-    if method == "continuous" and run.blend == "zone" and run.zone is None:
+    tolerance = run.tolerance if tolerance is None else (tolerance.strip() or None)
+    if method == "continuous" and blend == "zone" and tolerance is None:
         raise PtpError(
-            f"{run.source}: written results keep the deviation allowed at each waypoint, not the zone tolerance; "
-            "to re-plan with zone blending, open the waypoint file with `ptp tui FILE --robot R --blend zone --tolerance T`"
+            f"{run.source}: zone blending needs a tolerance (written results keep only the deviation allowed at "
+            "each waypoint): give rad (0.01), rad per joint (0.01,0.02,...) or a percentage (10%)"
         )
-    config = None if bot.has_dynamics else (config or run.config)
-    accel = accel or run.accel
-    traj = plan_robot(bot, run.trajectory.waypoints, method, config, accel, run.blend, run.zone)
-    return Run(run.source, traj, bot, config, accel, run.blend, run.zone)
+    safe = run.torque_safe if torque_safe is None else bool(torque_safe)
+    return Session.planned(
+        run.source, run.trajectory.waypoints, bot, method, config or run.config, accel or run.accel, blend, tolerance, safe
+    )
 
 
 def _number(what: str, value: Any) -> float:

@@ -10,11 +10,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from rich.text import Text
+from textual.message import Message
 from textual.widgets import DataTable
 
 from ptp_tui.api import segment_summary, trajectory_summary
 from ptp_tui.report import time_ratios
 from ptp_tui.tui.session import Run
+from ptp_tui.verify import VerifyReport
 
 BOUND = "bold yellow"  # a scale factor below 1: this joint's limit shapes the segment
 MAX_JOINT = "bold cyan"
@@ -53,6 +55,8 @@ def use(ratio: float) -> Text:
 
 def verdict(run: Run) -> tuple[tuple[str, str] | str, ...]:
     """The verification of `run` in a few words: every limit holds, or the worst failure (nothing without a robot)."""
+    if not run.is_checked:
+        return (("verifying…", "italic"), " · ") if run.robot else ()
     report = run.verification
     if report is None:
         return ((f"not verified: {run.verification_error}", "bold red"), " · ") if run.verification_error else ()
@@ -91,21 +95,50 @@ class Table(DataTable):
 
 
 class RunsTable(Table):
-    """Every trajectory on screen: source, method, segments, total time, robot; "was" marks a what-if change."""
+    """Every trajectory on screen, a page of PAGE rows at a time: source, method, segments, total time, robot;
+    "was" marks a what-if change. Moving past a page's edge turns the page."""
+
+    PAGE = 200  # rows on one page: a DataTable slows with its row count, 20,000 runs would cost every key
+
+    class Turn(Message):
+        """The cursor tried to leave the page by `step` rows."""
+
+        def __init__(self, step: int) -> None:
+            super().__init__()
+            self.step = step
 
     def __init__(self) -> None:
         super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
+        self.first = 0  # index of the run on the page's first row
+        self.total = 0
 
     def show(self, runs: list[Run], current: int) -> None:
-        self.fill([_run_row(i, r) for i, r in enumerate(runs)], current)
+        """Show the page that holds run `current`, the cursor on it."""
+        self.first, self.total = current - current % self.PAGE, len(runs)
+        page = runs[self.first:self.first + self.PAGE]
+        self.fill([_run_row(self.first + i, r) for i, r in enumerate(page)], current - self.first)
+
+    def run_at(self, row: int) -> int:
+        return self.first + row
+
+    def action_cursor_down(self) -> None:
+        if self.cursor_row == self.row_count - 1 and self.first + self.row_count < self.total:
+            self.post_message(self.Turn(1))
+        else:
+            super().action_cursor_down()
+
+    def action_cursor_up(self) -> None:
+        if self.cursor_row == 0 and self.first > 0:
+            self.post_message(self.Turn(-1))
+        else:
+            super().action_cursor_up()
 
 
 def _run_row(i: int, run: Run) -> list:
-    traj = run.trajectory
     robot = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else "?"
-    method = run.method + (f" ({run.blend})" if run.continuous else "")
-    changed = f"was {run.original.trajectory.total_time:.4f}" if run.original else ""
-    return [i + 1, short_source(run.source), method, traj.n_segments, number(traj.total_time), robot, changed]
+    method = run.method + (f" ({run.blend})" if run.continuous else "") + (" safe" if run.torque_safe else "")
+    changed = f"was {run.original.total_time:.4f}" if run.original else ""
+    return [i + 1, short_source(run.source), method, run.n_segments, number(run.total_time), robot, changed]
 
 
 class SegmentsTable(Table):
@@ -149,7 +182,8 @@ def _continuous_segment(s: dict) -> list:
 class JointsTable(Table):
     """One row per joint of the chosen segment: displacement, the limits planned against, then DSF and the
     scale factors (point-to-point) or the passing velocity, acceleration and deviation at the segment's end
-    (continuous), the peak torque over rated torque (robots with a dynamic model) and the positions."""
+    (continuous), and the positions; with a dynamic model the peak torque over rated torque comes right after
+    the joint, so it stays in sight on a narrow terminal."""
 
     POINT_TO_POINT = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
     CONTINUOUS = ("joint", "Δq rad", "v lim", "a lim", "j lim", "end q'", "end q''", "end dev")
@@ -161,10 +195,10 @@ class JointsTable(Table):
 
     def show(self, run: Run, segment: int) -> None:
         traj, k = run.trajectory, segment
-        report = run.verification
-        torque = report is not None and "torque" in report.quantities
+        report = run.verification if run.is_checked else None  # verification runs in a worker
+        torque = run.has_torque
         head = self.CONTINUOUS if run.continuous else self.POINT_TO_POINT
-        self.set_columns((*head, *(self.TORQUE if torque else ()), *self.POSITIONS))
+        self.set_columns((head[0], *(self.TORQUE if torque else ()), *head[1:], *self.POSITIONS))
         lim = traj.limits
         rows = []
         for i, name in enumerate(traj.joint_names):
@@ -182,9 +216,16 @@ class JointsTable(Table):
                     factor(traj.vsf[k, i]), factor(traj.asf[k, i]), factor(traj.jsf[k, i]),
                 ]
                 label = Text(name, style=MAX_JOINT if i == traj.max_joint[k] else "")
-            tau = [use(report.utilisation[report.row("torque"), k, i])] if torque else []
-            rows.append([label, *middle, *tau, number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i])])
+            tau = [_torque_use(report, k, i)] if torque else []
+            rows.append([label, *tau, *middle, number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i])])
         self.fill(rows, self.cursor_row)
+
+
+def _torque_use(report: VerifyReport | None, segment: int, joint: int) -> Text:
+    """The joint's peak torque over rated torque in the segment; "…" while verification runs."""
+    if report is None or "torque" not in report.quantities:
+        return Text("…", justify="right")
+    return use(report.utilisation[report.row("torque"), segment, joint])
 
 
 class CompareTable(Table):

@@ -1,4 +1,5 @@
-"""The what-if panel: change method, configuration, acceleration mode, torque margin or acceleration time.
+"""The what-if panel: change method, configuration, acceleration mode, torque margin, acceleration time,
+torque-safe, blend or zone tolerance.
 
 A choice in a list, or a number confirmed with enter (or by leaving its field, or
 stepped with up and down), is posted as a `WhatIfPanel.Request`; the app re-plans
@@ -15,34 +16,40 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Grid, Horizontal, Vertical
 from textual.message import Message
-from textual.widgets import Button, Input, Label, Select, Static
+from textual.widgets import Button, Checkbox, Input, Label, Select, Static
 
-from ptp_tui.limits import ACCEL_MODES
 from ptp_tui.api import METHODS
+from ptp_tui.continuous import BLENDS
+from ptp_tui.limits import ACCEL_MODES
 from ptp_tui.tui.session import Run
 from ptp_tui.tui.tables import WhatIfTable, short_source
 
 
 class NumberField(Input):
-    """A number input that up and down step by `step` and submit at once."""
+    """A number input that up and down step by `step` within [low, high] and submit at once."""
 
     BINDINGS = [Binding("up", "step(1)", "more", show=False), Binding("down", "step(-1)", "less", show=False)]
 
-    def __init__(self, step: float, id: str) -> None:
+    def __init__(self, step: float, low: float, high: float, id: str) -> None:
         super().__init__(type="number", compact=True, id=id)
-        self.step = step
+        self.step, self.low, self.high = step, low, high
 
     def action_step(self, sign: int) -> None:
         try:
             value = float(self.value) + sign * self.step
         except ValueError:
             return
-        self.value = f"{round(value, 6):g}"
+        self.value = f"{round(min(max(value, self.low), self.high), 6):g}"
         self.post_message(self.Submitted(self, self.value))
 
 
+SELECTS = {"wi-method": "method", "wi-config": "config", "wi-accel": "accel", "wi-blend": "blend"}
+TEXTS = {"wi-margin": "torque_margin", "wi-time": "accel_time", "wi-tolerance": "tolerance"}
+
+
 class WhatIfPanel(Vertical):
-    """A form over the chosen run's planning parameters, with its effect on the total time."""
+    """A form over the chosen run's planning parameters (every option `ptp plan` has), with its effect on the
+    total time. It shows the run's own settings; only a change the user makes posts a request."""
 
     class Request(Message):
         """The user changed a parameter to a valid value: re-plan with `changes`."""
@@ -50,6 +57,8 @@ class WhatIfPanel(Vertical):
         def __init__(self, changes: dict[str, Any]) -> None:
             super().__init__()
             self.changes = changes
+
+    run: Run | None = None  # the run the form shows
 
     def compose(self) -> ComposeResult:
         yield Static(id="whatif-title")
@@ -61,9 +70,15 @@ class WhatIfPanel(Vertical):
             yield Label("acceleration mode")
             yield Select([(a, a) for a in ACCEL_MODES], allow_blank=False, compact=True, id="wi-accel")
             yield Label("torque margin")
-            yield NumberField(0.05, id="wi-margin")
+            yield NumberField(0.05, 0.0, 0.95, id="wi-margin")
             yield Label("accel time s")
-            yield NumberField(0.01, id="wi-time")
+            yield NumberField(0.01, 0.01, 10.0, id="wi-time")
+            yield Label("torque-safe")
+            yield Checkbox(compact=True, id="wi-safe")
+            yield Label("blend")
+            yield Select([(b, b) for b in BLENDS], allow_blank=False, compact=True, id="wi-blend")
+            yield Label("tolerance")
+            yield Input(compact=True, restrict=r"[0-9.,%eE+-]*", placeholder="0.01 | 10%", id="wi-tolerance")
         with Horizontal(id="whatif-result-row"):
             yield Static(id="whatif-result")
             yield Button("Save (s)", compact=True, id="wi-save")
@@ -74,27 +89,40 @@ class WhatIfPanel(Vertical):
 
     def show(self, run: Run) -> None:
         """Fill the form with `run`'s parameters and say what its changes did."""
+        self.run = run
         bot = run.robot
         self.query_one("#whatif-title", Static).update(f"What-if on {short_source(run.source)}, {run.method}")
         self.show_error("")
         config = self.query_one("#wi-config", Select)
-        with self.app.prevent(Select.Changed):
+        with self.app.prevent(Select.Changed, Checkbox.Changed):
             self.query_one("#wi-method", Select).value = run.method
             config.set_options([(c, c) for c in (bot.configs if bot else ())])
             if run.config and bot and run.config in bot.configs:
                 config.value = run.config
             self.query_one("#wi-accel", Select).value = run.accel
-            for wid, value in (("#wi-margin", bot and bot.torque_margin), ("#wi-time", bot and bot.accel_time)):
+            self.query_one("#wi-blend", Select).value = run.blend
+            self.query_one("#wi-safe", Checkbox).value = run.torque_safe
+            texts = (("#wi-margin", bot and bot.torque_margin), ("#wi-time", bot and bot.accel_time))
+            for wid, value in (*texts, ("#wi-tolerance", run.tolerance)):
                 field = self.query_one(wid, Input)
                 if not field.has_focus:  # never rewrite what the user is typing
-                    field.value = "" if value is None else f"{value:g}"
+                    field.value = "" if value is None else value if isinstance(value, str) else f"{value:g}"
         dynamic = bool(bot and bot.has_dynamics)
-        for wid, usable in (("#wi-method", bot is not None), ("#wi-config", bot is not None and not dynamic),
-                            ("#wi-accel", dynamic), ("#wi-margin", dynamic), ("#wi-time", dynamic)):
+        zone = run.method == "continuous" and run.blend == "zone"
+        for wid, usable in (
+            ("#wi-method", bot is not None), ("#wi-config", bot is not None and not dynamic),
+            ("#wi-accel", dynamic), ("#wi-margin", dynamic), ("#wi-time", dynamic),
+            ("#wi-safe", dynamic and run.method != "continuous"),
+            ("#wi-blend", bot is not None and run.method == "continuous"), ("#wi-tolerance", bot is not None and zone),
+        ):
             self.query_one(wid).disabled = not usable
         self.query_one("#whatif-note", Static).update(_note(run))
         self.query_one("#whatif-result", Static).update(_effect(run))
         self.query_one(WhatIfTable).show(run)
+
+    def show_busy(self) -> None:
+        """Say that the change is being planned (it runs in a worker; keys keep working)."""
+        self.query_one("#whatif-result", Static).update("re-planning…")
 
     def show_error(self, message: str) -> None:
         """Show `message` in red under the form (an empty one hides the line)."""
@@ -102,21 +130,33 @@ class WhatIfPanel(Vertical):
         error.update(message)
         error.display = bool(message)
 
+    def ask(self, key: str, value: Any) -> None:
+        """Request a re-plan with `key` set to `value`, unless that is what the run has already."""
+        if self.run is not None and self.run.settings().get(key) != value:
+            self.post_message(self.Request({key: value}))
+
     def on_select_changed(self, event: Select.Changed) -> None:
-        key = {"wi-method": "method", "wi-config": "config", "wi-accel": "accel"}[event.select.id]
-        if event.value is not Select.NULL:
-            self.post_message(self.Request({key: event.value}))
+        # a late message of an earlier value (the Select's own start-up, a refill) is not the user's choice
+        if event.value is not Select.NULL and event.value == event.select.value:
+            self.ask(SELECTS[event.select.id], event.value)
+
+    def on_checkbox_changed(self, event: Checkbox.Changed) -> None:
+        if event.value == event.checkbox.value:
+            self.ask("torque_safe", event.value)
 
     @on(Input.Submitted)
     @on(Input.Blurred)
-    def apply_number(self, event: Input.Submitted | Input.Blurred) -> None:
-        key = {"wi-margin": "torque_margin", "wi-time": "accel_time"}[event.input.id]
+    def apply_text(self, event: Input.Submitted | Input.Blurred) -> None:
+        key = TEXTS[event.input.id]
         text = event.value.strip()
+        if key == "tolerance":
+            self.ask(key, text or None)
+            return
         try:
             value: float | str = float(text)
         except ValueError:
             value = text  # the session says what is wrong with it
-        self.post_message(self.Request({key: value}))
+        self.ask(key, value)
 
     async def on_button_pressed(self, event: Button.Pressed) -> None:
         await self.app.run_action("save" if event.button.id == "wi-save" else "reset")
@@ -124,10 +164,10 @@ class WhatIfPanel(Vertical):
 
 def _effect(run: Run) -> str:
     """The total time now against the run as opened."""
-    now = run.trajectory.total_time
+    now = run.total_time
     if run.original is None:
         return f"total {now:.4f} s (as opened)"
-    was = run.original.trajectory.total_time
+    was = run.original.total_time
     change = (now / was - 1.0) * 100.0 if was > 0 else 0.0
     return f"total {now:.4f} s, was {was:.4f} s ({change:+.2f} %)"
 
