@@ -57,7 +57,7 @@ class PtpApp(App[None]):
         Binding("j", "joint(1)", "Joint"),
         Binding("J", "joint(-1)", "Joint", show=False),
         Binding("w", "view('whatif-view')", "What-if", show=False),
-        Binding("r", "reset", "Reset", show=False, priority=True),  # whatever has focus (no field takes an r)
+        Binding("r", "reset", "Reset", show=False),  # whatever has focus: no field of the main screen takes an r
         Binding("s", "save", "Save"),
         Binding("o", "open", "Open"),
         *(Binding(str(i + 1), f"view('{v}')", v, show=False) for i, v in enumerate(VIEWS)),
@@ -77,10 +77,6 @@ class PtpApp(App[None]):
     @property
     def run_now(self) -> Run:
         return self.session.runs[self.current]
-
-    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """`r` is a priority key: on a dialog (the open and save prompts) it is the user's typing."""
-        return action != "reset" or self.screen is self.screen_stack[0]
 
     def compose(self) -> ComposeResult:
         yield Header()

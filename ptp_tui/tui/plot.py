@@ -115,7 +115,7 @@ class TrajectoryPlot(Vertical):
             plt.ylim(low - pad, high + pad)
         plt.xlim(*((start, end) if zoom else (0.0, traj.total_time)))
         who = "all joints" if joint is None else traj.joint_names[joint]
-        zoomed = " (zoomed, z: whole motion)" if zoom else ""
+        zoomed = " (zoom)" if zoom else ""
         plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s{zoomed}")
         plt.xlabel("t s")
         self.query_one(Static).update(legend(traj.joint_names, joints))

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from textual import on
+from textual import events, on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Grid, Horizontal, Vertical
 from textual.message import Message
-from textual.widgets import Button, Checkbox, Input, Label, Select, Static
+from textual.widgets import Button, Input, Label, Select, Static
 
 from ptp_tui.api import METHODS
 from ptp_tui.continuous import BLENDS
@@ -25,9 +25,24 @@ from ptp_tui.tui.session import Run
 from ptp_tui.tui.tables import WhatIfTable, short_source
 
 
-class NumberField(Input):
+class Field(Input):
+    """An input that takes only the characters in CHARACTERS, so the app's letter keys (r, s, q, ...) still
+    work while it has focus."""
+
+    CHARACTERS = "0123456789.,%eE+-"
+
+    def check_consume_key(self, key: str, character: str | None) -> bool:
+        return character is not None and character in self.CHARACTERS
+
+    def _on_key(self, event: events.Key) -> None:
+        if event.is_printable and event.character not in self.CHARACTERS:
+            event.prevent_default()  # Input's own handler would swallow it: let it bubble to the app's bindings
+
+
+class NumberField(Field):
     """A number input that up and down step by `step` within [low, high] and submit at once."""
 
+    CHARACTERS = "0123456789.eE+-"
     BINDINGS = [Binding("up", "step(1)", "more", show=False), Binding("down", "step(-1)", "less", show=False)]
 
     def __init__(self, step: float, low: float, high: float, id: str) -> None:
@@ -43,7 +58,9 @@ class NumberField(Input):
         self.post_message(self.Submitted(self, self.value))
 
 
-SELECTS = {"wi-method": "method", "wi-config": "config", "wi-accel": "accel", "wi-blend": "blend"}
+SELECTS = {
+    "wi-method": "method", "wi-config": "config", "wi-accel": "accel", "wi-blend": "blend", "wi-safe": "torque_safe",
+}
 TEXTS = {"wi-margin": "torque_margin", "wi-time": "accel_time", "wi-tolerance": "tolerance"}
 
 
@@ -74,11 +91,11 @@ class WhatIfPanel(Vertical):
             yield Label("accel time s")
             yield NumberField(0.01, 0.01, 10.0, id="wi-time")
             yield Label("torque-safe")
-            yield Checkbox(compact=True, id="wi-safe")
+            yield Select([("off", False), ("on", True)], allow_blank=False, compact=True, id="wi-safe")
             yield Label("blend")
             yield Select([(b, b) for b in BLENDS], allow_blank=False, compact=True, id="wi-blend")
             yield Label("tolerance")
-            yield Input(compact=True, restrict=r"[0-9.,%eE+-]*", placeholder="0.01 | 10%", id="wi-tolerance")
+            yield Field(compact=True, restrict=r"[0-9.,%eE+-]*", placeholder="0.01 | 10%", id="wi-tolerance")
         with Horizontal(id="whatif-result-row"):
             yield Static(id="whatif-result")
             yield Button("Save (s)", compact=True, id="wi-save")
@@ -94,14 +111,14 @@ class WhatIfPanel(Vertical):
         self.query_one("#whatif-title", Static).update(f"What-if on {short_source(run.source)}, {run.method}")
         self.show_error("")
         config = self.query_one("#wi-config", Select)
-        with self.app.prevent(Select.Changed, Checkbox.Changed):
+        with self.app.prevent(Select.Changed):
             self.query_one("#wi-method", Select).value = run.method
             config.set_options([(c, c) for c in (bot.configs if bot else ())])
             if run.config and bot and run.config in bot.configs:
                 config.value = run.config
             self.query_one("#wi-accel", Select).value = run.accel
             self.query_one("#wi-blend", Select).value = run.blend
-            self.query_one("#wi-safe", Checkbox).value = run.torque_safe
+            self.query_one("#wi-safe", Select).value = run.torque_safe
             texts = (("#wi-margin", bot and bot.torque_margin), ("#wi-time", bot and bot.accel_time))
             for wid, value in (*texts, ("#wi-tolerance", run.tolerance)):
                 field = self.query_one(wid, Input)
@@ -139,10 +156,6 @@ class WhatIfPanel(Vertical):
         # a late message of an earlier value (the Select's own start-up, a refill) is not the user's choice
         if event.value is not Select.NULL and event.value == event.select.value:
             self.ask(SELECTS[event.select.id], event.value)
-
-    def on_checkbox_changed(self, event: Checkbox.Changed) -> None:
-        if event.value == event.checkbox.value:
-            self.ask("torque_safe", event.value)
 
     @on(Input.Submitted)
     @on(Input.Blurred)
