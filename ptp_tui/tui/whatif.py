@@ -147,15 +147,22 @@ class WhatIfPanel(Vertical):
         error.update(message)
         error.display = bool(message)
 
-    def ask(self, key: str, value: Any) -> None:
-        """Request a re-plan with `key` set to `value`, unless that is what the run has already."""
-        if self.run is not None and self.run.settings().get(key) != value:
-            self.post_message(self.Request({key: value}))
+    def ask(self, **changes: Any) -> None:
+        """Request a re-plan with `changes`, unless they are what the run has already."""
+        if self.run is not None and any(self.run.settings().get(k) != v for k, v in changes.items()):
+            self.post_message(self.Request(changes))
 
     def on_select_changed(self, event: Select.Changed) -> None:
         # a late message of an earlier value (the Select's own start-up, a refill) is not the user's choice
-        if event.value is not Select.NULL and event.value == event.select.value:
-            self.ask(SELECTS[event.select.id], event.value)
+        if event.value is Select.NULL or event.value != event.select.value:
+            return
+        tolerance = self.query_one("#wi-tolerance", Input)
+        if event.select.id == "wi-blend" and event.value == "zone" and not tolerance.value.strip():
+            tolerance.disabled = False
+            tolerance.focus()
+            self.show_error("zone blending needs a tolerance: type it (0.01 rad, 0.01,0.02,... per joint, or 10%)")
+            return
+        self.ask(**{SELECTS[event.select.id]: event.value})
 
     @on(Input.Submitted)
     @on(Input.Blurred)
@@ -163,13 +170,15 @@ class WhatIfPanel(Vertical):
         key = TEXTS[event.input.id]
         text = event.value.strip()
         if key == "tolerance":
-            self.ask(key, text or None)
+            blend = self.query_one("#wi-blend", Select).value
+            if text or blend != "zone":  # zone without a tolerance waits for one
+                self.ask(tolerance=text or None, blend=blend)
             return
         try:
             value: float | str = float(text)
         except ValueError:
             value = text  # the session says what is wrong with it
-        self.ask(key, value)
+        self.ask(**{key: value})
 
     async def on_button_pressed(self, event: Button.Pressed) -> None:
         await self.app.run_action("save" if event.button.id == "wi-save" else "reset")

@@ -1,0 +1,195 @@
+"""The TUI at real size: seconds to the first screen and milliseconds per key (issue 12's goals: under 2 s, 100 ms).
+
+First screen: the whole `ptp tui` process in an 80x24 pseudo-terminal, from its start to the first
+output holding the chosen segment's line and the footer, on
+  - a 500-waypoint UR5e file (`--accel coupled`, every method), against the same command of the
+    previous code (`git archive REF`, default main, run from a temporary copy) and against the plain
+    `ptp plan` of the same file (the peer: planning and printing, no screen);
+  - a batch folder of 10,000 inputs (both methods, 20,000 runs; written once into a cache folder with
+    the batch layout: one segments part per input and runs.parquet), against the previous code too.
+Keys: in one process, through Textual's Pilot on the 500-waypoint file, the time from a key press to
+the screen being idle again, for each key of the main screen (workers run beside it, not counted).
+
+    python tests/benchmarks/bench_tui.py [--ref main] [--runs 3] [--json PATH]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import fcntl
+import os
+import pty
+import select
+import statistics
+import struct
+import subprocess
+import sys
+import tarfile
+import tempfile
+import termios
+import time
+from io import BytesIO
+from pathlib import Path
+
+import numpy as np
+
+from benchlib import ROOT, UR5E_HIGH, UR5E_LOW, report
+
+SIZE = (24, 80)  # rows, columns
+MARKERS = (b"segment 1/", b"Quit")  # the context line of the chosen run, and the footer
+TIMEOUT = 120.0  # s; the previous code may take far longer on these inputs: then "> 120"
+CACHE = Path(tempfile.gettempdir()) / "ptp_bench_tui"
+KEYS = ("right_square_bracket", "left_square_bracket", "down", "up", "right_curly_bracket", "2", "3", "v", "j",
+        "z", "z", "4", "5", "1", "question_mark", "escape")
+JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
+
+
+def ur5e_file(n: int) -> Path:
+    """`n` random UR5e configurations (rad, in the ranges jobs/generate.py draws from)."""
+    path = CACHE / f"ur5e_{n}.csv"
+    if not path.exists():
+        q = np.random.default_rng(12).uniform(UR5E_LOW, UR5E_HIGH, (n, 6))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        lines = [",".join(JOINTS), *(",".join(f"{x:.6f}" for x in row) for row in q)]
+        path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def batch_folder(n: int) -> Path:
+    """A batch output folder of `n` inputs (3 random paper6 waypoints each, both methods), as `ptp batch` lays
+    it out; written once (a real `ptp batch` of 10,000 files takes minutes on this machine)."""
+    from ptp_tui.api import plan_robot
+    from ptp_tui.jobs import part_name
+    from ptp_tui.results import run_parameters, runs_frame, segments_frame, write_atomic
+    from ptp_tui.robot import load_robot
+
+    out = CACHE / f"batch_{n}"
+    if (out / "runs.parquet").exists():
+        return out
+    import polars as pl
+
+    out.mkdir(parents=True, exist_ok=True)
+    bot = load_robot("paper6")
+    run = run_parameters(bot, "C", "paper")
+    rng = np.random.default_rng(5)
+    rows = []
+    for i in range(n):
+        source = f"inputs/path_{i:05d}.csv"
+        trajs = [plan_robot(bot, rng.uniform(-1, 1, (3, 6)), m, "C") for m in ("proposed", "reference")]
+        write_atomic(pl.concat([segments_frame(t, source, run) for t in trajs]), out / f"segments-{part_name(source)}.parquet")
+        rows += [{"source": source, "method": t.method, "status": "ok", "n_segments": t.n_segments,
+                  "total_time": t.total_time, "robot": "paper6", "config": "C"} for t in trajs]
+    write_atomic(runs_frame(rows), out / "runs.parquet")
+    return out
+
+
+def previous_code(ref: str, into: Path) -> Path:
+    """The project's files at git `ref`, extracted into `into` (the checkout is not touched)."""
+    data = subprocess.run(["git", "archive", ref], cwd=ROOT, capture_output=True, check=True).stdout
+    with tarfile.open(fileobj=BytesIO(data)) as tar:
+        tar.extractall(into, filter="data")
+    return into
+
+
+def first_screen(args: list[str], code: Path) -> float | None:
+    """Seconds from starting `python -m ptp_tui ARGS` (its package from `code`) in a pseudo-terminal to its
+    first screen; None if it takes more than TIMEOUT. Then `q` (or a kill) ends it."""
+    start = time.perf_counter()
+    pid, fd = pty.fork()
+    if pid == 0:
+        os.environ.update(TERM="xterm-256color", PYTHONPATH=str(code))
+        os.chdir(code)
+        os.execv(sys.executable, [sys.executable, "-m", "ptp_tui", *args])
+    fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", *SIZE, 0, 0))
+    output, seen = b"", None
+    while seen is None and time.perf_counter() - start < TIMEOUT:
+        if select.select([fd], [], [], 0.01)[0]:
+            try:
+                output += os.read(fd, 1 << 16)
+            except OSError:
+                break
+            seen = time.perf_counter() - start if all(m in output for m in MARKERS) else None
+    os.kill(pid, 9)
+    os.waitpid(pid, 0)
+    os.close(fd)
+    return seen
+
+
+def plain_plan(path: Path) -> float:
+    """Wall seconds of `ptp plan PATH` on the UR5e, every method (the peer: the same planning, no screen)."""
+    start = time.perf_counter()
+    args = ["plan", str(path), "-r", "ur5e", "--accel", "coupled", "-m", "proposed", "-m", "reference", "--rate", "0"]
+    subprocess.run([sys.executable, "-m", "ptp_tui", *args], cwd=ROOT, capture_output=True)
+    return time.perf_counter() - start
+
+
+def key_times(path: Path) -> dict[str, list[float]]:
+    """Milliseconds from each key press to an idle screen, in-process through Pilot, on `path`."""
+    from ptp_tui.tui.app import PtpApp
+    from ptp_tui.tui.session import Session
+
+    session = Session()
+    session.add_waypoints(path, "ur5e", accel="coupled", later=True)
+    times: dict[str, list[float]] = {}
+
+    async def main() -> None:
+        app = PtpApp(session)
+        app.animation_level = "none"
+        async with app.run_test(size=SIZE[::-1]) as pilot:
+            await pilot.pause()
+            for _ in range(2):
+                for key in KEYS:
+                    start = time.perf_counter()
+                    await pilot.press(key)
+                    await pilot.pause()
+                    times.setdefault(key, []).append(1000 * (time.perf_counter() - start))
+            app.workers.cancel_all()
+
+    asyncio.run(main())
+    return times
+
+
+def median(values: list[float | None]) -> float | None:
+    done = [v for v in values if v is not None]
+    return statistics.median(done) if len(done) == len(values) else None
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ref", default="main", help="git ref of the previous code to compare with")
+    parser.add_argument("--runs", type=int, default=3, help="runs of each first-screen measurement")
+    parser.add_argument("--json", help="write the table here (default: results/tui.json)")
+    args = parser.parse_args()
+    waypoints, batch = ur5e_file(500), batch_folder(10_000)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        before = previous_code(args.ref, Path(tmp))
+        cases = {
+            "500 UR5e waypoints, every method": ["tui", str(waypoints), "-r", "ur5e", "--accel", "coupled"],
+            "batch folder, 10,000 inputs (20,000 runs)": ["tui", str(batch)],
+        }
+        for label, argv in cases.items():
+            now = median([first_screen(argv, ROOT) for _ in range(args.runs)])
+            was = median([first_screen(argv, before) for _ in range(args.runs)])
+            rows.append({"what": f"first screen: {label}", "unit": "s", "this": now, args.ref: was,
+                         "ratio": now / was if now and was else None})
+    plan = statistics.median(plain_plan(waypoints) for _ in range(args.runs))
+    rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
+                 "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
+    keys = key_times(waypoints)
+    every = [t for ts in keys.values() for t in ts]
+    rows.append({"what": f"key press to idle screen, 500 waypoints: median of {len(every)}", "unit": "ms",
+                 "this": statistics.median(every)})
+    rows.append({"what": "key press to idle screen, 500 waypoints: slowest", "unit": "ms", "this": max(every)})
+    columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
+    slowest = {k: round(max(v), 1) for k, v in keys.items()}
+    extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest": slowest,
+             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:2]) and max(every) < 100}
+    report("tui", "TUI: first screen (s) and keys, against the previous code in the same run", rows, columns,
+           extra, args.json)
+    print("slowest ms per key:", slowest)
+
+
+if __name__ == "__main__":
+    main()
