@@ -223,6 +223,12 @@ def drive(session: Session, steps, size=(80, 24)):
     asyncio.run(main())
 
 
+async def settled(app, pilot) -> None:
+    """Wait for the app's workers (re-plans run in child processes) and the screen after them."""
+    await app.workers.wait_for_complete()
+    await pilot.pause()
+
+
 def cell(app, table_id: str, row: int, column: int) -> str:
     return str(app.query_one(f"#{table_id}").get_row_at(row)[column])
 
@@ -301,14 +307,17 @@ def test_app_whatif_margin_changes_the_duration_and_bad_input_shows_an_error(pum
         margin = app.query_one("#wi-margin")
         margin.focus()
         await pilot.press("end", *["backspace"] * 5, *"0.35", "enter")
+        await settled(app, pilot)
         now = session.runs[0].trajectory.total_time
         assert session.runs[0].robot.torque_margin == 0.35 and now > before
         assert cell(app, "runs", 0, 4) == f"{now:.4f}"
         assert "was" in cell(app, "runs", 0, 6)
         await pilot.press("up")  # one step of 0.05 more margin, at once
+        await settled(app, pilot)
         assert session.runs[0].robot.torque_margin == 0.4 and session.runs[0].trajectory.total_time > now
         now = session.runs[0].trajectory.total_time
         await pilot.press("end", *["backspace"] * 5, *"1.5", "enter")
+        await settled(app, pilot)
         error = app.query_one("#whatif-error")
         assert error.display and "[0, 1)" in str(error.render())
         assert session.runs[0].trajectory.total_time == now  # the bad value changed nothing

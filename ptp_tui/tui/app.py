@@ -15,13 +15,13 @@ from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
-from textual.worker import get_current_worker
 
 from ptp_tui.api import METHODS
 from ptp_tui.errors import PtpError
 from ptp_tui.tui.plot import TrajectoryPlot, quantities
 from ptp_tui.tui.screens import HelpScreen, PathPrompt
-from ptp_tui.tui.session import Run, Session
+from ptp_tui.tui.offload import offload
+from ptp_tui.tui.session import Run, Session, replan
 from ptp_tui.tui.tables import CompareTable, JointsTable, RunsTable, SegmentsTable, short_source, verdict
 from ptp_tui.tui.whatif import WhatIfPanel
 
@@ -120,19 +120,16 @@ class PtpApp(App[None]):
         """Plan the first of the methods left for later, unless that is under way."""
         if self.session.pending and "pending" not in self.busy:
             plan = self.session.pending[0]
-            self.set_busy("pending", f"planning {Path(plan.args[0]).name} {plan.args[3]}…")
+            self.set_busy("pending", f"planning {plan.args[3]}…")
             self.plan_pending(plan)
 
-    @work(thread=True, group="pending")
-    def plan_pending(self, plan: Callable[[], Run]) -> None:
+    @work(group="pending")
+    async def plan_pending(self, plan: Callable[[], Run]) -> None:
+        """Plan one pending method in a child process, add the run, then start the next."""
         try:
-            run: Run | str = plan()
+            run: Run | str = await offload(plan)
         except PtpError as exc:
             run = str(exc)
-        self.call_from_thread(self.add_planned, run)
-
-    def add_planned(self, run: Run | str) -> None:
-        """Add a run the pending worker planned (or say why it could not be), then plan the next."""
         self.session.pending.pop(0)
         self.set_busy("pending", None)
         if isinstance(run, str):
@@ -142,59 +139,47 @@ class PtpApp(App[None]):
             self.query_one(RunsTable).show(self.session.runs, self.current)
         self.start_pending()
 
-    @work(thread=True, exclusive=True, group="verify")
-    def verify_run(self, run: Run) -> None:
-        """Verify `run` (seconds on a long motion); the screen shows it when done, if it is still chosen."""
-        self.call_from_thread(self.set_busy, "verify", "")
-        run.checked  # computed and kept on the run
-        if not get_current_worker().is_cancelled:
-            self.call_from_thread(self.verified, run)
-
-    def verified(self, run: Run) -> None:
+    @work(exclusive=True, group="verify")
+    async def verify_run(self, run: Run) -> None:
+        """Verify `run` in a child process (seconds on a long motion); choosing another run cancels it."""
+        try:
+            checked = await offload(lambda: run.checked)
+        except PtpError as exc:
+            checked = (None, str(exc))
+        run.keep_check(checked)
         if run is self.run_now:
             self.show_segment()
 
-    @work(thread=True, exclusive=True, group="replan")
-    def replan(self, index: int, run: Run, changes: dict) -> None:
-        """Re-plan run `index` with the what-if `changes`; a newer request cancels this one's result."""
-        self.call_from_thread(self.set_busy, "replan", "re-planning…")
-        try:
-            after: Run | str = self.session.changed(run, **changes)
-        except PtpError as exc:
-            after = str(exc)
-        if not get_current_worker().is_cancelled:
-            self.call_from_thread(self.replanned, index, run, after)
-
-    def replanned(self, index: int, before: Run, after: Run | str) -> None:
-        """Put the re-planned run in place of `before` (unless it was replaced meanwhile), or show the error."""
-        self.set_busy("replan", None)
+    @work(exclusive=True, group="replan")
+    async def replan_run(self, index: int, run: Run, changes: dict) -> None:
+        """Re-plan run `index` with the what-if `changes` in a child process; a newer request cancels this one."""
+        self.set_busy("replan", "re-planning…")
         panel = self.query_one(WhatIfPanel)
-        if isinstance(after, str):
-            panel.show(self.run_now)  # the form back to the run's own values
-            panel.show_error(after)
-            return
-        if self.session.runs[index] is not before:
-            return
-        self.session.runs[index] = after
-        self.query_one(RunsTable).show(self.session.runs, self.current)
-        self.show_run()
-
-    @work(thread=True, exclusive=True, group="compare")
-    def compare(self, index: int, run: Run) -> None:
-        """Plan the other methods of run `index` for the comparison view."""
-        self.call_from_thread(self.set_busy, "compare", "comparing methods…")
         try:
-            runs: list[Run] | str = self.session.comparison(index)
+            new = await offload(lambda: replan(run, **changes))
         except PtpError as exc:
-            runs = str(exc)
-        if not get_current_worker().is_cancelled:
-            self.call_from_thread(self.compared_runs, run, runs)
+            panel.show(self.run_now)  # the form back to the run's own values
+            panel.show_error(str(exc))
+            return
+        finally:
+            self.set_busy("replan", None)
+        if self.session.runs[index] is run:  # not replaced meanwhile
+            self.session.runs[index] = self.session.adopt(run, new)
+            self.query_one(RunsTable).show(self.session.runs, self.current)
+            self.show_run()
 
-    def compared_runs(self, run: Run, runs: list[Run] | str) -> None:
-        self.set_busy("compare", None)
-        if isinstance(runs, str):
-            self.notify(runs, title="comparison", severity="error")
-        elif run is self.run_now:
+    @work(exclusive=True, group="compare")
+    async def compare(self, index: int, run: Run) -> None:
+        """Plan the other methods of run `index` for the comparison view, in a child process."""
+        self.set_busy("compare", "comparing methods…")
+        try:
+            runs = await offload(lambda: self.session.comparison(index))
+        except PtpError as exc:
+            self.notify(str(exc), title="comparison", severity="error")
+            return
+        finally:
+            self.set_busy("compare", None)
+        if run is self.run_now:
             self.compared = (run, runs)
             self.query_one(CompareTable).show(runs, self.segment)
 
@@ -293,7 +278,7 @@ class PtpApp(App[None]):
             self.query_one(WhatIfPanel).show_error(f"what-if needs the robot: {self.run_now.note}")
             return
         self.query_one(WhatIfPanel).show_busy()
-        self.replan(self.current, self.run_now, request.changes)
+        self.replan_run(self.current, self.run_now, request.changes)
 
     # -- actions --------------------------------------------------------------------------
 

@@ -108,6 +108,15 @@ class Run:
             "blend": self.blend, "tolerance": self.tolerance, "torque_safe": self.torque_safe,
         }
 
+    def has(self, **settings: Any) -> bool:
+        """Whether the run was planned with these `settings` already (a what-if change would change nothing)."""
+        current = self.settings()
+        return all(current.get(key) == value for key, value in settings.items())
+
+    def keep_check(self, checked: tuple[VerifyReport | None, str]) -> None:
+        """Keep a verification computed elsewhere (the app verifies in a child process) as `checked`."""
+        self.__dict__["checked"] = checked
+
     def parameters(self) -> dict[str, Any]:
         """The run's results.RUN_COLUMNS values."""
         from ptp_tui.results import run_parameters
@@ -231,12 +240,13 @@ class Session:
 
     @staticmethod
     def changed(run: Run, **changes: Any) -> Run:
-        """What `change` puts in place of `run`, without putting it there (the app plans in a worker)."""
-        current = run.settings()
-        if all(current.get(key) == value for key, value in changes.items()):
-            return run
+        """What `change` puts in place of `run`, without putting it there."""
+        return run if run.has(**changes) else Session.adopt(run, replan(run, **changes))
+
+    @staticmethod
+    def adopt(run: Run, new: Run) -> Run:
+        """`new` (a re-plan of `run`) as a what-if change of the run as opened, or that run if it is the same."""
         original = run.original or run
-        new = replan(run, **changes)
         return original if new.settings() == original.settings() else replace(new, original=original)
 
     def reset(self, index: int) -> Run:

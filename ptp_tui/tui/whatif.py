@@ -149,7 +149,7 @@ class WhatIfPanel(Vertical):
 
     def ask(self, **changes: Any) -> None:
         """Request a re-plan with `changes`, unless they are what the run has already."""
-        if self.run is not None and any(self.run.settings().get(k) != v for k, v in changes.items()):
+        if self.run is not None and not self.run.has(**changes):
             self.post_message(self.Request(changes))
 
     def on_select_changed(self, event: Select.Changed) -> None:
