@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 from conftest import ROOT, TABLE6
 from ptp_tui.cli import app as cli
 from ptp_tui.robot import load_robot
-from ptp_tui.tui.plot import COLORS, legend, zoom_window
+from ptp_tui.tui.plot import COLORS, clip, curves, legend, segment_window
 from ptp_tui.tui.screens import complete_path
 from ptp_tui.tui.session import Session
 from ptp_tui.waypoints import read_waypoints
@@ -242,10 +242,14 @@ def test_zoom_to_the_selected_segment(paper6):
     session.add_waypoints(TABLE6, "paper6", "C", methods=("proposed",))
     run = session.runs[0]
     traj = run.trajectory
-    t = np.linspace(0, traj.total_time, 1001)
-    (start, end), inside = zoom_window(run, 2, t, t[:, None])
+    start, end = segment_window(run, 2)
     assert (start, end) == (traj.waypoint_times[2], traj.waypoint_times[3])
-    assert inside.min() >= start and inside.max() <= end
+    t, qd = curves(run, "velocity", window=(start, end))
+    assert t[0] == start and t[-1] == end and np.all(np.diff(t) > 0)
+    np.testing.assert_array_equal(qd, traj.evaluate(t).qd)
+    steps = np.repeat(traj.waypoint_times, 2)[1:-1], np.repeat(traj.limits.velocity[:, 0], 2)
+    lt, lv = clip(*steps, start, end)  # a step line clipped to segment 3 holds segment 3's limit only
+    assert lt.tolist() == [start, end] and lv.tolist() == [traj.limits.velocity[2, 0]] * 2
 
     async def steps(app, pilot):
         await pilot.press("right_square_bracket", "right_square_bracket", "z")

@@ -1,6 +1,6 @@
 """The plot panel: one quantity of one joint or all joints against time, with limit lines.
 
-`curves`, `limit_lines` and `zoom_window` prepare plain arrays from a run (tested
+`curves`, `limit_lines` and `clip` prepare plain arrays from a run (tested
 without a terminal); `TrajectoryPlot` draws them with plotext through textual-plotext.
 """
 
@@ -20,7 +20,8 @@ UNITS = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "jer
 # Six colours told apart on dark terminals and by colour-blind readers (Okabe and Ito's palette, RGB).
 COLORS = ((86, 180, 233), (230, 159, 0), (0, 158, 115), (240, 228, 66), (213, 94, 0), (204, 121, 167))
 HIGHLIGHT = "white"
-SAMPLES = 800  # points across the whole trajectory, on top of every phase boundary
+SAMPLES = 400  # points across the plotted time, on top of the phase boundaries (a braille canvas is 2 per column)
+STEPS = 100  # segments up to which limit lines are drawn as exact steps; beyond, sampled at SAMPLES times
 
 
 def quantities(run: Run) -> tuple[str, ...]:
@@ -28,10 +29,17 @@ def quantities(run: Run) -> tuple[str, ...]:
     return (*QUANTITIES, "torque") if run.has_torque else QUANTITIES
 
 
-def curves(run: Run, quantity: str, samples: int = SAMPLES) -> tuple[np.ndarray, np.ndarray]:
-    """Times (n_t,) and the quantity of every joint there (n_t, n_joints), phase boundaries included."""
+def curves(
+    run: Run, quantity: str, samples: int = SAMPLES, window: tuple[float, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Times (n_t,) across `window` (default: the whole motion) and the quantity of every joint there
+    (n_t, n_joints): `samples` even steps plus the phase boundaries, unless these are more than the
+    screen can tell apart (a long motion), so a plot costs the same at 10 or 10,000 segments."""
     traj = run.trajectory
-    t = traj.sample_times(samples / traj.total_time if traj.total_time > 0 else 0.0)
+    start, end = window or (0.0, traj.total_time)
+    bounds = traj.phase_times()
+    bounds = bounds[(bounds >= start) & (bounds <= end)]
+    t = np.unique(np.concatenate([np.linspace(start, end, samples), bounds if len(bounds) <= samples else []]))
     state = traj.evaluate(t)
     if quantity == "torque":
         from ptp_tui.verify import joint_torques
@@ -39,6 +47,14 @@ def curves(run: Run, quantity: str, samples: int = SAMPLES) -> tuple[np.ndarray,
         return t, joint_torques(run.robot, state)
     values = {"position": state.q, "velocity": state.qd, "acceleration": state.qdd, "jerk": state.qddd}
     return t, values[quantity]
+
+
+def clip(t: np.ndarray, v: np.ndarray, start: float, end: float) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline (t, v) within [start, end], its ends taken just inside (a step line's value there)."""
+    inset = 1e-9 * (end - start)
+    inside = (t > start) & (t < end)
+    ends = np.interp([start + inset, end - inset], t, v)
+    return np.concatenate([[start], t[inside], [end]]), np.concatenate([ends[:1], v[inside], ends[1:]])
 
 
 def limit_lines(run: Run, quantity: str, joint: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -57,16 +73,19 @@ def limit_lines(run: Run, quantity: str, joint: int) -> list[tuple[np.ndarray, n
         edge = np.array([ends[0], ends[-1]])
         return [(edge, np.full(2, bound[joint])) for bound in (low, high) if np.isfinite(bound[joint])]
     limit = {"velocity": traj.limits.velocity, "acceleration": traj.limits.acceleration, "jerk": traj.limits.jerk}
-    level = np.repeat(limit[quantity][:, joint], 2)
-    t = np.repeat(ends, 2)[1:-1]
+    levels = limit[quantity][:, joint]
+    if len(levels) > STEPS:  # more steps than the screen can show: the limit at evenly spaced times
+        t = np.linspace(ends[0], ends[-1], SAMPLES)
+        level = levels[np.clip(np.searchsorted(ends, t, side="right") - 1, 0, len(levels) - 1)]
+    else:
+        level, t = np.repeat(levels, 2), np.repeat(ends, 2)[1:-1]
     return [(t, level), (t, -level)]
 
 
-def zoom_window(run: Run, segment: int, t: np.ndarray, shown: np.ndarray) -> tuple[tuple[float, float], np.ndarray]:
-    """The time span of `segment` and the samples `shown` (n_t, n) inside it, to scale a zoomed plot."""
-    start, end = run.trajectory.waypoint_times[segment], run.trajectory.waypoint_times[segment + 1]
-    inside = (t >= start) & (t <= end)
-    return (float(start), float(end)), shown[inside] if inside.any() else shown
+def segment_window(run: Run, segment: int) -> tuple[float, float]:
+    """The time span of `segment`."""
+    times = run.trajectory.waypoint_times
+    return float(times[segment]), float(times[segment + 1])
 
 
 def legend(names: tuple[str, ...], joints: list[int]) -> Text:
@@ -97,23 +116,24 @@ class TrajectoryPlot(Vertical):
         canvas = self.query_one(Curves)
         plt = canvas.plt
         plt.clear_figure()
-        t, values = curves(run, quantity)
+        start, end = segment_window(run, segment)
+        window = (start, end) if zoom else (0.0, traj.total_time)
+        t, values = curves(run, quantity, window=window if zoom else None)
         joints = list(range(len(traj.joint_names))) if joint is None else [joint]
         for i in joints:
             color = COLORS[i % len(COLORS)]
             plt.plot(t, values[:, i], marker="braille", color=color)
-            for lt, lv in limit_lines(run, quantity, i):
-                plt.plot(lt, lv, marker="dot", color=color)
-        (start, end), near = zoom_window(run, segment, t, values[:, joints])
+            for lt, lv in limit_lines(run, quantity, i):  # clipped: plotext draws a line's whole length
+                plt.plot(*clip(lt, lv, *window), marker="dot", color=color)
         if not zoom:
             plt.vline(start, HIGHLIGHT)
             plt.vline(end, HIGHLIGHT)
-            near = values[:, joints]
         if joint is None or zoom:  # the curves set the scale; far-away limits of other joints fall outside
+            near = values[:, joints]
             low, high = float(near.min()), float(near.max())
             pad = 0.05 * max(high - low, 1e-12)
             plt.ylim(low - pad, high + pad)
-        plt.xlim(*((start, end) if zoom else (0.0, traj.total_time)))
+        plt.xlim(*window)
         who = "all joints" if joint is None else traj.joint_names[joint]
         zoomed = " (zoom)" if zoom else ""
         plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s{zoomed}")

@@ -124,14 +124,15 @@ def plain_plan(path: Path) -> float:
     return time.perf_counter() - start
 
 
-def key_times(path: Path) -> dict[str, list[float]]:
-    """Milliseconds from each key press to an idle screen, in-process through Pilot, on `path`."""
+def key_times(path: Path) -> dict[str, list[tuple[float, float]]]:
+    """Wall and CPU milliseconds of this process from each key press to an idle screen, through Pilot, on
+    `path` (CPU time leaves out other work on a shared machine, and the children that plan and verify)."""
     from ptp_tui.tui.app import PtpApp
     from ptp_tui.tui.session import Session
 
     session = Session()
     session.add_waypoints(path, "ur5e", accel="coupled", later=True)
-    times: dict[str, list[float]] = {}
+    times: dict[str, list[tuple[float, float]]] = {}
 
     async def main() -> None:
         app = PtpApp(session)
@@ -140,10 +141,11 @@ def key_times(path: Path) -> dict[str, list[float]]:
             await pilot.pause()
             for _ in range(2):
                 for key in KEYS:
-                    start = time.perf_counter()
+                    start, cpu = time.perf_counter(), time.process_time()
                     await pilot.press(key)
                     await pilot.pause()
-                    times.setdefault(key, []).append(1000 * (time.perf_counter() - start))
+                    spent = (time.perf_counter() - start, time.process_time() - cpu)
+                    times.setdefault(key, []).append((1000 * spent[0], 1000 * spent[1]))
             app.workers.cancel_all()
 
     asyncio.run(main())
@@ -178,17 +180,19 @@ def main() -> None:
     rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
                  "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
     keys = key_times(waypoints)
-    every = [t for ts in keys.values() for t in ts]
-    rows.append({"what": f"key press to idle screen, 500 waypoints: median of {len(every)}", "unit": "ms",
-                 "this": statistics.median(every)})
-    rows.append({"what": "key press to idle screen, 500 waypoints: slowest", "unit": "ms", "this": max(every)})
+    for i, clock in enumerate(("wall", "CPU")):
+        every = [t[i] for ts in keys.values() for t in ts]
+        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: median of {len(every)}",
+                     "unit": "ms", "this": statistics.median(every)})
+        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: slowest", "unit": "ms",
+                     "this": max(every)})
     columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
-    slowest = {k: round(max(v), 1) for k, v in keys.items()}
-    extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest": slowest,
-             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:2]) and max(every) < 100}
+    slowest = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
+    extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest_wall_cpu": slowest,
+             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:2]) and rows[-3]["this"] < 100}
     report("tui", "TUI: first screen (s) and keys, against the previous code in the same run", rows, columns,
            extra, args.json)
-    print("slowest ms per key:", slowest)
+    print("slowest ms per key (wall, CPU):", slowest)
 
 
 if __name__ == "__main__":
