@@ -481,7 +481,7 @@ def tui(
     if path is not None and not path.is_dir() and robot is None:
         fail(f"{path}: a waypoint file needs --robot ROBOT (see `ptp robots`), or give a results folder", 2)
     if not has_terminal():
-        fail("ptp tui needs a terminal (stdin and stdout are not one); for scripts and cron use `ptp plan`", 2)
+        fail("ptp tui needs a terminal (stdin and stdout are not one); for scripts and cron use ptp plan", 2)
     session = Session()
     if path is not None and path.is_dir():
         guarded(1, lambda: session.add_results(path))

@@ -36,7 +36,7 @@ def curves(
     (n_t, n_joints): `samples` even steps plus the phase boundaries, unless these are more than the
     screen can tell apart (a long motion), so a plot costs the same at 10 or 10,000 segments."""
     traj = run.trajectory
-    start, end = window or (0.0, traj.total_time)
+    start, end = window or (0.0, float(traj.waypoint_times[-1]))
     bounds = traj.phase_times()
     bounds = bounds[(bounds >= start) & (bounds <= end)]
     t = np.unique(np.concatenate([np.linspace(start, end, samples), bounds if len(bounds) <= samples else []]))
