@@ -15,7 +15,6 @@ from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
 from ptp_tui.cli import app as cli
-from ptp_tui.robot import load_robot
 from ptp_tui.tui.plot import COLORS, clip, curves, legend, segment_window
 from ptp_tui.tui.screens import complete_path
 from ptp_tui.tui.session import Session
