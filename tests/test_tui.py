@@ -243,14 +243,14 @@ def test_app_opens_the_example_and_moves_through_runs_and_segments():
         await pilot.press("down")  # runs table: the reference run
         assert app.current == 1 and app.run_now.method == "reference"
         assert cell(app, "segments", 0, 2) == f"{session.runs[1].trajectory.durations[0]:.4f}"
-        await pilot.press("right_square_bracket", "right_square_bracket")
+        await pilot.press("right_square_bracket", "right_square_bracket", "2")  # the Joints view, drawn when shown
         assert app.segment == 2
         traj = app.run_now.trajectory
         assert cell(app, "joints", 0, 1) == f"{traj.displacement[2, 0] + 0.0:.4f}"
         assert "segment 3/8" in str(app.query_one("#context").render())
-        await pilot.press("left_curly_bracket")
+        await pilot.press("left_curly_bracket", "1")
         assert app.current == 0 and app.segment == 2
-        await pilot.press("tab", "down", "enter")  # segments table: next row, open its joints
+        await pilot.press("down", "enter")  # segments table (1 focused it): next row, open its joints
         assert app.segment == 3 and app.query_one("TabbedContent").active == "joints-view"
 
     drive(session, steps)
@@ -293,6 +293,7 @@ def test_app_plots_torque_for_a_dynamic_robot(puma):
     async def steps(app, pilot):
         await pilot.press("t")
         assert app.quantity == "torque"
+        await pilot.press("2")
         assert "τ/rated" in [str(c.label) for c in app.query_one("#joints").columns.values()]
 
     drive(on_puma(puma), steps)

@@ -14,6 +14,7 @@ from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.widget import Widget
 from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
 
 from ptp_tui.api import METHODS
@@ -30,6 +31,11 @@ FOCUS = {"browse": "#segments", "joints-view": "#joints", "plot-view": "#plot", 
 SEGMENT = Binding.Group("Segment", compact=True)
 RUN = Binding.Group("Run", compact=True)
 PLOT = Binding.Group("Plot", compact=True)
+
+
+def shown(widget: Widget) -> bool:
+    """Whether `widget` is on screen (the views not shown have no area)."""
+    return widget.region.area > 0
 
 
 class PtpApp(App[None]):
@@ -216,9 +222,9 @@ class PtpApp(App[None]):
         k = self.segment
         self.show_context()
         self.query_one(SegmentsTable).move_to(k)
-        for table in self.query(JointsTable):
+        for table in filter(shown, self.query(JointsTable)):  # a hidden view is drawn when it is shown
             table.show(run, k)
-        for plot in self.query(TrajectoryPlot):
+        for plot in filter(shown, self.query(TrajectoryPlot)):
             plot.draw(run, k, self.quantity, self.joint, self.zoom)
         if self.query_one(TabbedContent).active == "compare-view":
             self.show_comparison()
@@ -270,8 +276,10 @@ class PtpApp(App[None]):
             self.action_view("joints-view")
 
     def on_tabbed_content_tab_activated(self, event: TabbedContent.TabActivated) -> None:
-        if event.pane.id == "compare-view":
-            self.show_comparison()
+        self.call_after_refresh(self.show_segment)  # once laid out, the view's tables and plots are shown
+
+    def on_resize(self) -> None:
+        self.call_after_refresh(self.show_segment)  # from 140x40 Browse shows the joints and the plot too
 
     def on_what_if_panel_request(self, request: WhatIfPanel.Request) -> None:
         if self.run_now.robot is None:
