@@ -152,3 +152,14 @@ def test_a_change_in_the_form_replans_in_a_worker_and_reset_restores(ur5e):
             assert session.runs[0] is opened_run
 
     asyncio.run(main())
+
+
+def test_a_batch_folder_missing_a_part_opens_the_rest_and_says_so(tmp_path):
+    out = tmp_path / "out"
+    inputs = [str(ROOT / "jobs" / "generated" / f"ur5e_00{i}.csv") for i in (1, 2)]
+    result = runner.invoke(cli, ["batch", *inputs, "-r", "ur5e", "--rate", "0", "--no-verify", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    sorted(out.glob("segments-*.parquet"))[0].unlink()
+    session = Session()
+    runs = session.add_results(out)
+    assert len(runs) == 1 and len(session.notes) == 1 and "segments part is missing" in session.notes[0]

@@ -68,10 +68,12 @@ def read_results(folder: Path) -> tuple[list[Written], list[str]]:
     listed: set[Path] = set()
     for runs in sorted({f.parent / RUNS for f in files if (f.parent / RUNS).is_file()}):
         try:
-            entries = list_batch(runs, set(files))
+            entries, missing = list_batch(runs, set(files))
         except PtpError as exc:
             problems.append(str(exc))
             continue
+        if missing:
+            problems.append(f"{runs}: lists {missing} run(s) whose segments part is missing; they are not shown")
         written.extend(entries)
         listed.update(w.file for w in entries)
     for file in files:
@@ -85,8 +87,9 @@ def read_results(folder: Path) -> tuple[list[Written], list[str]]:
     return written, problems
 
 
-def list_batch(runs: Path, files: set[Path]) -> list[Written]:
-    """The successful runs a batch's runs.parquet lists whose segments part is there, unread."""
+def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
+    """The successful runs a batch's runs.parquet lists whose segments part is there, unread, and how many
+    others it lists whose part is missing."""
     import polars as pl
 
     from ptp_tui.jobs import part_name
@@ -100,13 +103,15 @@ def list_batch(runs: Path, files: set[Path]) -> list[Written]:
     if any(c not in frame.columns for c in wanted):
         raise PtpError(f"{runs}: not a runs table (needs columns {', '.join(wanted)})")
     keys = [c for c in (*RUN_COLUMNS, *EXTRA_COLUMNS) if c in frame.columns]
-    out = []
+    out, missing = [], 0
     for row in frame.filter(pl.col("status") == "ok").iter_rows(named=True):
         file = runs.parent / f"segments-{part_name(row['source'])}.parquet"
-        if file in files:
-            run = {c: row.get(c) for c in keys}
-            out.append(Written(row["source"], row["method"], run, file, row["n_segments"], row["total_time"]))
-    return out
+        if file not in files:
+            missing += 1
+            continue
+        run = {c: row.get(c) for c in keys}
+        out.append(Written(row["source"], row["method"], run, file, row["n_segments"], row["total_time"]))
+    return out, missing
 
 
 def read_file(file: Path, *where: Any) -> list[Written]:
