@@ -277,6 +277,8 @@ class PtpApp(App[None]):
 
     def on_tabbed_content_tab_activated(self, event: TabbedContent.TabActivated) -> None:
         self.call_after_refresh(self.show_segment)  # once laid out, the view's tables and plots are shown
+        if event.pane.id == "whatif-view":
+            self.call_after_refresh(lambda: self.query_one(WhatIfPanel).show(self.run_now))
 
     def on_resize(self) -> None:
         self.call_after_refresh(self.show_segment)  # from 140x40 Browse shows the joints and the plot too

@@ -135,7 +135,8 @@ class WhatIfPanel(Vertical):
             self.query_one(wid).disabled = not usable
         self.query_one("#whatif-note", Static).update(_note(run))
         self.query_one("#whatif-result", Static).update(_effect(run))
-        self.query_one(WhatIfTable).show(run)
+        if self.region.area:  # a table of every segment costs; hidden, it is filled when the view is shown
+            self.query_one(WhatIfTable).show(run)
 
     def show_busy(self) -> None:
         """Say that the change is being planned (it runs in a worker; keys keep working)."""
