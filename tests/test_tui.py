@@ -141,9 +141,9 @@ def test_continuous_run_keeps_its_zone_through_whatif(paper6):
 
     session = Session()
     zone = Zone(radians=(0.05,))
-    session.add_waypoints(TABLE6, paper6, "C", ("continuous",), blend="zone", zone=zone)
+    session.add_waypoints(TABLE6, paper6, "C", ("continuous",), blend="zone", tolerance="0.05")
     run = session.change(0, config="B")
-    assert run.blend == "zone" and run.zone is zone and run.trajectory.blend == "zone"
+    assert run.blend == "zone" and run.zone == zone and run.tolerance == "0.05" and run.trajectory.blend == "zone"
     expected = plan_robot(paper6, run.trajectory.waypoints, "continuous", "B", blend="zone", zone=zone)
     np.testing.assert_array_equal(run.trajectory.durations, expected.durations)
     assert np.abs(run.trajectory.deviation).max() <= 0.05 + 1e-12
@@ -223,6 +223,12 @@ def drive(session: Session, steps, size=(80, 24)):
     asyncio.run(main())
 
 
+async def settled(app, pilot) -> None:
+    """Wait for the app's workers (re-plans run in child processes) and the screen after them."""
+    await app.workers.wait_for_complete()
+    await pilot.pause()
+
+
 def cell(app, table_id: str, row: int, column: int) -> str:
     return str(app.query_one(f"#{table_id}").get_row_at(row)[column])
 
@@ -237,14 +243,14 @@ def test_app_opens_the_example_and_moves_through_runs_and_segments():
         await pilot.press("down")  # runs table: the reference run
         assert app.current == 1 and app.run_now.method == "reference"
         assert cell(app, "segments", 0, 2) == f"{session.runs[1].trajectory.durations[0]:.4f}"
-        await pilot.press("right_square_bracket", "right_square_bracket")
+        await pilot.press("right_square_bracket", "right_square_bracket", "2")  # the Joints view, drawn when shown
         assert app.segment == 2
         traj = app.run_now.trajectory
         assert cell(app, "joints", 0, 1) == f"{traj.displacement[2, 0] + 0.0:.4f}"
         assert "segment 3/8" in str(app.query_one("#context").render())
-        await pilot.press("left_curly_bracket")
+        await pilot.press("left_curly_bracket", "1")
         assert app.current == 0 and app.segment == 2
-        await pilot.press("tab", "down", "enter")  # segments table: next row, open its joints
+        await pilot.press("down", "enter")  # segments table (1 focused it): next row, open its joints
         assert app.segment == 3 and app.query_one("TabbedContent").active == "joints-view"
 
     drive(session, steps)
@@ -287,6 +293,7 @@ def test_app_plots_torque_for_a_dynamic_robot(puma):
     async def steps(app, pilot):
         await pilot.press("t")
         assert app.quantity == "torque"
+        await pilot.press("2")
         assert "τ/rated" in [str(c.label) for c in app.query_one("#joints").columns.values()]
 
     drive(on_puma(puma), steps)
@@ -301,14 +308,17 @@ def test_app_whatif_margin_changes_the_duration_and_bad_input_shows_an_error(pum
         margin = app.query_one("#wi-margin")
         margin.focus()
         await pilot.press("end", *["backspace"] * 5, *"0.35", "enter")
+        await settled(app, pilot)
         now = session.runs[0].trajectory.total_time
         assert session.runs[0].robot.torque_margin == 0.35 and now > before
         assert cell(app, "runs", 0, 4) == f"{now:.4f}"
         assert "was" in cell(app, "runs", 0, 6)
         await pilot.press("up")  # one step of 0.05 more margin, at once
+        await settled(app, pilot)
         assert session.runs[0].robot.torque_margin == 0.4 and session.runs[0].trajectory.total_time > now
         now = session.runs[0].trajectory.total_time
         await pilot.press("end", *["backspace"] * 5, *"1.5", "enter")
+        await settled(app, pilot)
         error = app.query_one("#whatif-error")
         assert error.display and "[0, 1)" in str(error.render())
         assert session.runs[0].trajectory.total_time == now  # the bad value changed nothing
@@ -404,13 +414,15 @@ def test_every_view_renders_at_80x24_and_160x48_and_follows_a_resize(puma):
         (["tui", str(ROOT / "jobs"), "-r", "paper6"], 2, "--robot applies to a waypoint file"),
     ],
 )
-def test_tui_command_reports_bad_input_before_starting(args, code, words):
+def test_tui_command_reports_bad_input_before_starting(args, code, words, monkeypatch):
+    monkeypatch.setattr("ptp_tui.tui.has_terminal", lambda: True)
     result = runner.invoke(cli, args)
     assert result.exit_code == code
     assert words in result.output
 
 
-def test_tui_command_on_a_folder_without_results(tmp_path):
+def test_tui_command_on_a_folder_without_results(tmp_path, monkeypatch):
+    monkeypatch.setattr("ptp_tui.tui.has_terminal", lambda: True)
     result = runner.invoke(cli, ["tui", str(tmp_path)])
     assert result.exit_code == 1 and "no segments*.parquet under it" in result.output
 
