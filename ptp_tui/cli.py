@@ -80,7 +80,10 @@ def no_color() -> bool:
 
 
 def error_line(message: str) -> None:
-    """Print `error: message` to stderr, red on a terminal unless NO_COLOR is set."""
+    """Print `error: message` to stderr, red on a terminal unless NO_COLOR is set (a progress bar cleared first)."""
+    from ptp_tui.progress import clear
+
+    clear()
     typer.secho(f"error: {message}", fg=typer.colors.RED, err=True, color=False if no_color() else None)
 
 

@@ -71,6 +71,7 @@ _A, _J = "rad/s^2 (m/s^2 if prismatic)", "rad/s^3 (m/s^3 if prismatic)"
 COLUMN_UNITS = {
     "t": "s", "q": _Q, "qd": _V, "qdd": _A, "qddd": _J, "torque": "N m", "torque_share": "1 (|torque| / rated torque)",
     "q_start": _Q, "q_end": _Q, "displacement": _Q, "profile_distance": _Q, "deviation_end": _Q, "tolerance_end": _Q,
+    "motion_q0": _Q,
     "v_limit": _V, "planned_velocity": _V, "peak_velocity": _V, "motion_qd0": _V, "qd_end": _V,
     "a_limit": _A, "planned_acceleration": _A, "peak_acceleration": _A, "motion_qdd0": _A, "qdd_end": _A,
     "j_limit": _J, "planned_jerk": _J, "phase_jerks": _J,
