@@ -13,6 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
+from pilot import settle
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app as cli
 from ptp_tui.errors import PtpError
@@ -223,12 +224,6 @@ def drive(session: Session, steps, size=(80, 24)):
     asyncio.run(main())
 
 
-async def settled(app, pilot) -> None:
-    """Wait for the app's workers (re-plans run in child processes) and the screen after them."""
-    await app.workers.wait_for_complete()
-    await pilot.pause()
-
-
 def cell(app, table_id: str, row: int, column: int) -> str:
     return str(app.query_one(f"#{table_id}").get_row_at(row)[column])
 
@@ -308,17 +303,17 @@ def test_app_whatif_margin_changes_the_duration_and_bad_input_shows_an_error(pum
         margin = app.query_one("#wi-margin")
         margin.focus()
         await pilot.press("end", *["backspace"] * 5, *"0.35", "enter")
-        await settled(app, pilot)
+        await settle(app, pilot)
         now = session.runs[0].trajectory.total_time
         assert session.runs[0].robot.torque_margin == 0.35 and now > before
         assert cell(app, "runs", 0, 4) == f"{now:.4f}"
         assert "was" in cell(app, "runs", 0, 6)
         await pilot.press("up")  # one step of 0.05 more margin, at once
-        await settled(app, pilot)
+        await settle(app, pilot)
         assert session.runs[0].robot.torque_margin == 0.4 and session.runs[0].trajectory.total_time > now
         now = session.runs[0].trajectory.total_time
         await pilot.press("end", *["backspace"] * 5, *"1.5", "enter")
-        await settled(app, pilot)
+        await settle(app, pilot)
         error = app.query_one("#whatif-error")
         assert error.display and "[0, 1)" in str(error.render())
         assert session.runs[0].trajectory.total_time == now  # the bad value changed nothing
@@ -365,6 +360,7 @@ def test_app_opens_more_results_and_shows_the_comparison(tmp_path):
         assert app.query_one("#runs").row_count == 4 and app.current == 3
         assert app.run_now.config == "A"
         await pilot.press("4")
+        await settle(app, pilot)  # the other methods are planned in a child process
         compare = app.query_one("#compare")
         assert compare.row_count == 9
         proposed, reference, continuous = app.session.comparison(3)

@@ -10,6 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT
+from pilot import settle
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app as cli
 from ptp_tui.results import trajectory_from_segments
@@ -28,13 +29,6 @@ ACCELS = ["paper", "coupled"]
 @pytest.fixture(scope="module")
 def ur5e():
     return load_robot("ur5e")
-
-
-async def settle(app, pilot) -> None:
-    """Let every worker (verification, planning) finish and the screen catch up."""
-    for _ in range(3):
-        await app.workers.wait_for_complete()
-        await pilot.pause()
 
 
 def opened(session: Session, check) -> None:

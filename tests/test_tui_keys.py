@@ -14,6 +14,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
+from pilot import settle
 from ptp_tui.cli import app as cli
 from ptp_tui.tui.plot import COLORS, clip, curves, legend, segment_window
 from ptp_tui.tui.screens import complete_path
@@ -35,12 +36,6 @@ def drive(session: Session, steps, size=(80, 24)) -> None:
             await steps(app, pilot)
 
     asyncio.run(main())
-
-
-async def settle(app, pilot) -> None:
-    for _ in range(3):
-        await app.workers.wait_for_complete()
-        await pilot.pause()
 
 
 def screen_text(app) -> str:

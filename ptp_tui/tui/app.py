@@ -120,7 +120,8 @@ class PtpApp(App[None]):
             self.busy[group] = doing
         else:
             self.busy.pop(group, None)
-        self.show_context()
+        if self.query("#context"):  # gone when a worker ends while the app closes
+            self.show_context()
 
     def start_pending(self) -> None:
         """Plan the first of the methods left for later, unless that is under way."""
