@@ -8,12 +8,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ptp_tui.continuous import ContinuousTrajectory
+from ptp_tui.continuous import ContinuousTrajectory, Zone
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import METHODS as POINT_TO_POINT
 from ptp_tui.planner import Trajectory, plan
 from ptp_tui.robot import Robot
-from ptp_tui.zone import Zone
 
 if TYPE_CHECKING:
     from ptp_tui.torque_safe import TorqueSafePlan
@@ -38,7 +37,7 @@ def plan_robot(
     """
     limits = segment_limits(robot, positions, config, accel)
     if method == "continuous":
-        from ptp_tui.continuous import plan_on_robot
+        from ptp_tui.torque_safe import plan_on_robot
 
         return plan_on_robot(robot, np.asarray(positions, float), limits, blend, zone)
     return plan(positions, limits, robot.joint_names, method)

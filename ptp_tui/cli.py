@@ -196,8 +196,7 @@ def check_methods(methods: list[str] | None) -> list[str]:
 
 def check_blend(methods: list[str], blend: str, tolerance: str | None) -> Any:
     """The zone of --blend zone --tolerance T (None for through); --blend and --tolerance need the continuous method."""
-    from ptp_tui.continuous import BLENDS
-    from ptp_tui.zone import parse_zone
+    from ptp_tui.continuous import BLENDS, parse_zone
 
     if blend not in BLENDS:
         fail(f"--blend {blend!r} is unknown; expected one of {', '.join(BLENDS)}", 2)

@@ -142,8 +142,7 @@ def check_job(where: str | Path, **values: Any) -> Job:
 
 def job_zone(where: str | Path, job: Job) -> Any:
     """The job's zone for zone blending (None for through), checking blend and tolerance as `ptp plan` does."""
-    from ptp_tui.continuous import BLENDS
-    from ptp_tui.zone import parse_zone
+    from ptp_tui.continuous import BLENDS, parse_zone
 
     if job.blend not in BLENDS:
         raise PtpError(f"{where}: blend {job.blend!r} is unknown; expected one of {', '.join(BLENDS)}")

@@ -16,13 +16,14 @@ friction, and is reported as an error.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
+from ptp_tui.continuous import ContinuousTrajectory, Zone, plan_continuous
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
-from ptp_tui.planner import METHODS, SegmentLimits, Trajectory, plan
+from ptp_tui.planner import METHODS, SegmentLimits, State, Trajectory, plan
 from ptp_tui.robot import Robot
 from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
 
@@ -30,6 +31,7 @@ PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
 CHUNK = 65536  # samples evaluated at once when checking torque
+TORQUE_SHARES = (1.0 - 1e-3, 0.99)  # of rated torque: what candidate segments may use, leaving room between samples
 
 
 @dataclass(frozen=True)
@@ -91,7 +93,7 @@ def torque_safe_plan(
 
 
 def torque_safe_plans(robot: Robot, trajs: list[Any], config: str | None, accel: str, rate: float = RATE) -> list[TorqueSafePlan]:
-    """Every trajectory within rated torque; continuous ones are planned within it already (continuous.plan_on_robot)."""
+    """Every trajectory within rated torque; continuous ones are planned within it already (`plan_on_robot`)."""
 
     def safe(t: Any) -> TorqueSafePlan:
         if t.method not in METHODS:
@@ -189,3 +191,38 @@ def _check_possible(
         f"{1 / SMALLEST:.0f} times slower, beyond its rated {rated[j]:.4g} N m (gravity and friction alone); "
         "move the waypoints or check the drive sheet"
     )
+
+
+def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, blend: str, zone: Zone | None) -> ContinuousTrajectory:
+    """A continuous trajectory on `robot`: inside its position limits and, if it has a model, its rated torque.
+
+    With a dynamic model the search starts from the torque-safe point-to-point
+    trajectory, plans each segment under the limits that one slowed it to, and accepts
+    only segments within a share (`TORQUE_SHARES`) of rated torque. The result is then
+    confirmed with verification's own samples and torque model (`torque_use`):
+    if any sample exceeds rated torque the search runs again at the next, smaller share, and
+    if none passes, the torque-safe point-to-point motion (which passed that check) is kept.
+    """
+    base = plan(positions, limits, robot.joint_names, "proposed")
+    if not (robot.has_dynamics and all(j.rated_torque is not None for j in robot.joints)):
+        return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, base)
+    safe = torque_safe(robot, base, limits)
+    limits = SegmentLimits(*(x * safe.factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
+    rated = np.array([j.rated_torque for j in robot.joints])
+    for share in TORQUE_SHARES:
+        accept = torque_within(robot, share)
+        traj = plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory, accept)
+        if np.all(torque_use(robot, traj, rated) <= 1.0 + TOLERANCE):
+            return traj
+    return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
+                           lambda state: False)
+
+
+def torque_within(robot: Robot, share: float) -> Callable[[State], bool]:
+    """A check that every joint's inverse-dynamics torque (with friction) stays within `share` of rated torque."""
+    allowed = share * np.array([j.rated_torque for j in robot.joints])
+
+    def accept(state: State) -> bool:
+        return bool(np.all(np.abs(joint_torques(robot, state)) <= allowed))
+
+    return accept

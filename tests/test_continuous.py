@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 from conftest import TABLE6
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app
-from ptp_tui.continuous import MARGIN, ContinuousTrajectory, plan_continuous
+from ptp_tui.continuous import MARGIN, ContinuousTrajectory, Zone, parse_zone, plan_continuous
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, plan
@@ -26,7 +26,6 @@ from ptp_tui.results import segments_frame, trajectory_from_segments
 from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import torque_safe
 from ptp_tui.verify import verify
-from ptp_tui.zone import Zone, parse_zone
 
 ROBOTS = ("paper6", "puma560", "ur5e")
 EXAMPLES = settings.default.max_examples

@@ -22,7 +22,7 @@ from ptp_tui.export.grid import grid_times
 from ptp_tui.results import run_parameters, write_plan
 from ptp_tui.robot import load_robot
 from ptp_tui.waypoints import read_waypoints
-from ptp_tui.zone import parse_zone
+from ptp_tui.continuous import parse_zone
 
 UR5E = ROOT / "jobs" / "generated" / "ur5e_001.csv"
 PLANS = {  # name: method, blend, zone

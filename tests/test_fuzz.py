@@ -240,7 +240,7 @@ def test_random_batches_for_plan_many(batch):
 
 @given(st.lists(st.sampled_from([*"0123456789.,%-+e ", "nan", "inf", "x"]), max_size=12).map("".join))
 def test_random_zone_tolerances(text):
-    from ptp_tui.zone import parse_zone
+    from ptp_tui.continuous import parse_zone
 
     only_ptp_error(lambda: parse_zone(text))
 

@@ -247,7 +247,7 @@ def test_an_input_that_fails_verification_is_written_and_recorded_as_an_error(tm
 
 
 def test_a_continuous_zone_job_reads_back_as_planned(tmp_path):
-    from ptp_tui.zone import parse_zone
+    from ptp_tui.continuous import parse_zone
 
     paths = write_inputs(tmp_path / "inputs", 2)
     job = read_job(job_file(tmp_path, methods='["proposed", "continuous"]', blend='"zone"', tolerance='"10%"'))

@@ -11,13 +11,12 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from ptp_tui.api import plan_robot
-from ptp_tui.continuous import plan_continuous
+from ptp_tui.continuous import Zone, plan_continuous
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, plan
 from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import torque_safe
 from ptp_tui.verify import verify
-from ptp_tui.zone import Zone
 
 ARM7 = Path(__file__).resolve().parent / "data" / "robots" / "arm7"
 ROBOTS = {name: load_robot(name) for name in ("paper6", "ur5e")} | {"arm7": load_robot(ARM7)}
@@ -100,7 +99,7 @@ def test_zone_on_random_paths_is_never_slower_than_through_and_stays_within_its_
 def test_a_long_path_is_planned_in_linear_work():
     """The search touches each waypoint a bounded number of times: 400 waypoints cost at most about 8 times
     50 (counted in ruckig calls, not timed), so it is linear, not quadratic, in the path."""
-    import ptp_tui.continuous as continuous
+    import ptp_tui.continuous.through as continuous
 
     rng = np.random.default_rng(3)
     counts = []

@@ -137,7 +137,7 @@ def test_comparison_plans_the_other_methods_with_the_runs_settings(paper6):
 
 
 def test_continuous_run_keeps_its_zone_through_whatif(paper6):
-    from ptp_tui.zone import Zone
+    from ptp_tui.continuous import Zone
 
     session = Session()
     zone = Zone(radians=(0.05,))

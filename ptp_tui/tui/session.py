@@ -16,13 +16,12 @@ from typing import Any
 import numpy as np
 
 from ptp_tui.api import METHODS, plan_robot
-from ptp_tui.continuous import ContinuousTrajectory
+from ptp_tui.continuous import ContinuousTrajectory, Zone
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
 from ptp_tui.robot_path import package_data
 from ptp_tui.verify import VerifyReport
-from ptp_tui.zone import Zone
 
 EXAMPLE = package_data("jobs") / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"

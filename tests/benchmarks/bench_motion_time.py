@@ -21,9 +21,8 @@ import argparse
 import numpy as np
 
 from benchlib import JOINTS, random_limits, random_path, report, ruckig_durations, ruckig_inputs
-from ptp_tui.continuous import plan_continuous
+from ptp_tui.continuous import Zone, plan_continuous
 from ptp_tui.planner import SegmentLimits, plan
-from ptp_tui.zone import Zone
 
 SEED = 11
 POINTS = 8  # waypoints per path

@@ -19,7 +19,8 @@ from typing import Callable
 
 import numpy as np
 
-from ptp_tui.continuous import ContinuousTrajectory, Motions, PassingSearch, SegmentSolver, peaks
+from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, peaks
+from ptp_tui.continuous.through import PassingSearch, SegmentSolver
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 

@@ -1,0 +1,371 @@
+"""Through blending: the motion passes exactly through every waypoint with a chosen velocity and acceleration.
+
+A joint passes at rest where it stands still on either side, at zero velocity but a free
+turnaround acceleration where it reverses, and with both free where it carries on. A
+segment between two passing states is the time-optimal, time-synchronised jerk-limited
+motion that ruckig computes; one at rest at both ends is `rest_motions`. The passing
+states are chosen by a deterministic local search that starts from the paper's
+point-to-point trajectory and accepts only changes that shorten the total time, so it is
+never slower than point-to-point.
+
+ruckig plans against limits shrunk by `MARGIN`; its result is then corrected (the jerks
+by a minimum-norm change) so that each segment ends exactly on its waypoint and state,
+and every candidate segment is checked against the real limits and the position limits
+in closed form before it is accepted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions
+from ptp_tui.planner import SegmentLimits, State, Trajectory
+
+MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
+EPS = 1e-12  # s: smallest change of time the search counts as a gain
+SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's longest phase
+GRID = 9  # candidates per line search, before refinement
+REFINE = 4  # refinement rounds around the best candidate of a line search
+SWEEPS = 12  # most passes of the search over all waypoints
+SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+
+PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One segment's exact motion: its duration and per-joint phase durations and jerks (n_joints, 7)."""
+
+    duration: float
+    t: np.ndarray
+    j: np.ndarray
+
+    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> State:
+        """The motion from (p0, v0, a0) at every phase boundary of every joint and `SAMPLES` instants between."""
+        motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, SAMPLES), motion.phase_states[0].ravel()]))
+        return State(*motion.at(0, tau))
+
+
+class SegmentSolver:
+    """Time-optimal synchronised jerk-limited motions of single segments between passing states (ruckig).
+
+    `duration` is cheap and used by the search; `piece` also corrects the motion to end
+    exactly on its target and checks it against the real limits and the position limits.
+    """
+
+    def __init__(
+        self,
+        waypoints: np.ndarray,
+        limits: SegmentLimits,
+        position_limits: tuple[np.ndarray, np.ndarray],
+        accept: Callable[[State], bool] | None = None,
+    ):
+        import ruckig
+
+        self.ruckig = ruckig
+        self.limits = limits
+        self.low, self.high = position_limits
+        self.accept = accept
+        n_j = waypoints.shape[1]
+        self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
+        self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
+        self.planning = [x.tolist() for x in self.planning_limits]
+
+    def solve(self, k: int, start: PassingState, end: PassingState) -> bool:
+        """Run ruckig on segment k between the states; False where it finds no motion without braking."""
+        inp = self.inp
+        inp.current_position, inp.current_velocity, inp.current_acceleration = (x.tolist() for x in start)
+        inp.target_position, inp.target_velocity, inp.target_acceleration = (x.tolist() for x in end)
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+        try:
+            result = self.otg.calculate(inp, self.out)
+        except (self.ruckig.RuckigError, ValueError):  # the binding raises ValueError for some error codes
+            return False
+        if result != self.ruckig.Result.Working:
+            return False
+        return all(p.brake.duration == 0.0 for p in self.out.profiles[0])
+
+    def duration(self, k: int, start: PassingState, end: PassingState) -> float:
+        """Synchronised duration of segment k between the states, inf where ruckig finds none."""
+        return self.out.duration if self.solve(k, start, end) else np.inf
+
+    def own_durations(self) -> np.ndarray:
+        """Each joint's own minimum duration in the last solved segment (the largest bounds the segment)."""
+        return np.array(self.out.independent_min_durations)
+
+    def piece(self, k: int, start: PassingState, end: PassingState) -> Piece | None:
+        """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
+        if not self.solve(k, start, end):
+            return None
+        profiles = self.out.profiles[0]
+        t = without_slivers(np.array([p.t for p in profiles]))
+        j = np.array([p.j for p in profiles])
+        j = exact_jerks(*start, t, j, end)
+        if j is None:
+            return None
+        _, p, v, a = integrate(*start, t, j)
+        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, j)
+        limits = tuple(x[k] for x in self.limits.quantities())
+        if not found.within(limits, self.low, self.high).all():
+            return None
+        piece = Piece(self.out.duration, t, j)
+        return piece if self.approves(piece, *start) else None
+
+    def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
+        """Whether the `accept` check (if any) approves the piece's motion from (p0, v0, a0)."""
+        return self.accept is None or self.accept(piece.samples(p0, v0, a0))
+
+
+def without_slivers(t: np.ndarray) -> np.ndarray:
+    """Phase durations (n_joints, 7) with every phase shorter than `SLIVER` folded into the joint's longest one.
+
+    ruckig leaves such slivers (4.8e-14 s at 1e6 rad/s^3) where rounding left a residue;
+    no sampling resolves them, and `exact_jerks` makes the end state exact without them.
+    """
+    sliver = (t > 0.0) & (t < SLIVER)
+    out = np.where(sliver, 0.0, t)
+    longest = out.argmax(axis=1)
+    out[np.arange(len(t)), longest] += np.where(sliver, t, 0.0).sum(axis=1)
+    return out
+
+
+def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
+    """Jerks changed as little as possible (least squares) so the phases end exactly on `target`.
+
+    With the phase durations fixed, the end position, velocity and acceleration are
+    linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
+    about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
+    within 1e-12 of (1 + its size).
+    """
+    _, p, v, a = integrate(p0, v0, a0, t, j)
+    residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
+    remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
+    m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
+    norm = np.linalg.norm(m, axis=2)
+    norm = np.where(norm > 0.0, norm, 1.0)
+    fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
+    _, p, v, a = integrate(p0, v0, a0, t, fixed)
+    miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
+    size = 1.0 + np.abs(np.stack(target, axis=1))
+    return fixed if np.all(miss <= 1e-12 * size) else None
+
+
+def at_rest(*states: np.ndarray) -> bool:
+    """True where every given velocity and acceleration is zero."""
+    return not any(x.any() for x in states)
+
+
+def free_joints(waypoints: np.ndarray) -> np.ndarray:
+    """Where a joint's passing state is free: at an intermediate waypoint it moves to or from (n_points, n_joints)."""
+    moves = np.diff(waypoints, axis=0) != 0.0
+    free = np.zeros(waypoints.shape, bool)
+    free[1:-1] = moves[:-1] | moves[1:]
+    return free
+
+
+class PassingSearch:
+    """Coordinate search over the state (velocity, acceleration; in zone blending also position) each joint
+    passes each waypoint with.
+
+    It starts at rest at every waypoint (each segment the faster of the paper's
+    point-to-point motion and `rest_motions`) and, waypoint by waypoint and joint by
+    joint, line-searches the velocity, the acceleration and, where `allowed` lets the
+    joint pass off its waypoint, the position, keeping a change only if the two segments
+    it touches get shorter. A joint that does not bound either segment's time is left as it is.
+    """
+
+    def __init__(self, solver: SegmentSolver, base: Trajectory):
+        self.solver = solver
+        self.base = base
+        self.free = free_joints(base.waypoints)
+        n_seg, n_j = base.n_segments, base.waypoints.shape[1]
+        self.allowed = np.zeros((n_seg + 1, n_j))  # how far each joint may pass off each waypoint
+        self.q = base.waypoints.copy()
+        self.v = np.zeros((n_seg + 1, n_j))
+        self.a = np.zeros((n_seg + 1, n_j))
+        # the limits a passing state must respect: those of both segments it joins
+        self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
+        rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
+        self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
+        zero = np.zeros(n_j)
+        for k in range(n_seg):
+            piece = Piece(float(rest.duration[k]), rest.t[k], rest.j[k])
+            if piece.duration < base.durations[k] - EPS and solver.approves(piece, base.waypoints[k], zero, zero):
+                self.rest[k] = (piece.duration, piece)
+        self.time = np.array([time for time, _ in self.rest])
+        self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
+        self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
+
+    def state(self, k: int) -> PassingState:
+        """The state waypoint k is passed with."""
+        return self.q[k], self.v[k], self.a[k]
+
+    def at_rest(self, k: int, start: PassingState, end: PassingState) -> bool:
+        """Whether segment k runs from rest at its waypoint to rest at the next (the rest or point-to-point motion)."""
+        w = self.base.waypoints
+        return at_rest(*start[1:], *end[1:]) and np.array_equal(start[0], w[k]) and np.array_equal(end[0], w[k + 1])
+
+    def estimate(self, k: int, start: PassingState, end: PassingState) -> float:
+        """Duration of segment k between the states, as `build` makes it when every check passes."""
+        return self.rest[k][0] if self.at_rest(k, start, end) else self.solver.duration(k, start, end)
+
+    def build(self, k: int, start: PassingState, end: PassingState) -> tuple[float, Piece | None, np.ndarray]:
+        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of segment k.
+
+        The duration is inf if no motion between these (not all rest) states passes the checks.
+        """
+        if self.at_rest(k, start, end):
+            return (*self.rest[k], self.rest_own[k])
+        piece = self.solver.piece(k, start, end)
+        if piece is None:
+            return np.inf, None, np.zeros(len(start[0]))
+        return piece.duration, piece, self.solver.own_durations()
+
+    def run(self) -> None:
+        """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
+
+        A line searched before is searched again only once a state it depends on (at its
+        waypoint or either neighbour) has changed, since it would find the same point.
+        """
+        free = [(int(k), int(i)) for k, i in np.argwhere(self.free)]
+        changes = np.zeros(len(self.v), int)  # per waypoint, how often its passing state changed
+        searched: dict[tuple[int, int, str], tuple[int, ...]] = {}
+        for _ in range(SWEEPS):
+            changed = False
+            for k, i in free:
+                if not self.bounds(k, i):
+                    continue
+                for line in ("v", "a", "q") if self.allowed[k, i] > 0.0 else ("v", "a"):
+                    seen = tuple(changes[k - 1 : k + 2])
+                    if searched.get((k, i, line)) == seen:
+                        continue
+                    searched[(k, i, line)] = seen
+                    if self.improve(k, i, line):
+                        changes[k] += 1
+                        changed = True
+            if not changed:
+                break
+
+    def bounds(self, k: int, i: int) -> bool:
+        """Whether joint i may shorten a segment next to waypoint k: it is the slowest joint there (its own
+        minimum duration is the segment's), or the segment is longer than every joint's own minimum (ruckig
+        had to avoid a duration some joint cannot take), where any joint's passing state may matter."""
+        for s in (k - 1, k):
+            slowest = self.own[s].max()
+            if self.time[s] > slowest * (1.0 + 1e-9) + EPS or self.own[s, i] >= slowest * (1.0 - 1e-9) - EPS:
+                return True
+        return False
+
+    def with_state(self, k: int, i: int, q: float, v: float, a: float) -> PassingState:
+        """The passing state at waypoint k with joint i's replaced."""
+        state = tuple(x.copy() for x in self.state(k))
+        state[0][i], state[1][i], state[2][i] = q, v, a
+        return state
+
+    def trial(self, k: int, i: int, q: float, v: float, a: float) -> float:
+        """Time of the two segments around waypoint k with joint i passing it at (q, v, a)."""
+        here = self.with_state(k, i, q, v, a)
+        return self.estimate(k - 1, self.state(k - 1), here) + self.estimate(k, here, self.state(k + 1))
+
+    def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
+        """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
+
+        A passing state must let both segments keep their limits: |a| <= a_max and
+        |v| + a^2 / (2 j_max) <= v_max (the velocity it reaches when a returns to 0).
+        Either sign is allowed: a joint may pass a waypoint it reverses at in motion, overshooting it.
+        Its position stays within `allowed` of the waypoint (less `MARGIN`, room for rounding).
+        """
+        vel, acc, jerk = (c[k, i] for c in self.caps)
+        q, v, a = (x[i] for x in self.state(k))
+        if line == "q":
+            w, off = self.base.waypoints[k, i], self.allowed[k, i] * (1.0 - MARGIN)  # inside, after rounding
+            return w - off, w + off, q, lambda x: (x, v, a)
+        if line == "v":
+            reach = max(vel - a * a / (2.0 * jerk), 0.0)
+            return -reach, reach, v, lambda x: (q, x, a)
+        reach = min(acc, float(np.sqrt(2.0 * jerk * max(vel - abs(v), 0.0))))
+        return -reach, reach, a, lambda x: (q, v, x)
+
+    def improve(self, k: int, i: int, line: str) -> bool:
+        """Line-search one coordinate (a grid, then refinement around its best point or, with none better,
+        around where it is); keep a gain."""
+        low, high, now, point = self.line(k, i, line)
+        current = float(self.time[k - 1] + self.time[k])
+        best_time, best_x = current - EPS, None
+        tried: set[float] = set()
+
+        def consider(x: float) -> None:
+            nonlocal best_time, best_x
+            x = float(min(max(x, low), high))
+            if x not in tried:
+                tried.add(x)
+                time = self.trial(k, i, *point(x))
+                if time < best_time:
+                    best_time, best_x = time, x
+
+        for x in np.linspace(low, high, GRID):
+            consider(x)
+        step = (high - low) / (GRID - 1)
+        for _ in range(REFINE):
+            step /= 3.0
+            centre = now if best_x is None else best_x
+            consider(centre - step)
+            consider(centre + step)
+        return best_x is not None and self.accept(k, i, *point(best_x), current)
+
+    def accept(self, k: int, i: int, q: float, v: float, a: float, current: float) -> bool:
+        """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
+        here = self.with_state(k, i, q, v, a)
+        t0, p0, o0 = self.build(k - 1, self.state(k - 1), here)
+        t1, p1, o1 = self.build(k, here, self.state(k + 1))
+        if not t0 + t1 < current - EPS:
+            return False
+        self.q[k], self.v[k], self.a[k] = here
+        self.time[k - 1], self.time[k] = t0, t1
+        self.pieces[k - 1], self.pieces[k] = p0, p1
+        self.own[k - 1], self.own[k] = o0, o1
+        return True
+
+    def motions(self) -> Motions:
+        """The chosen segments as exact motions, one after the other."""
+        rest = point_to_point_motions(self.base)
+        t = np.array([rest.t[k] if p is None else p.t for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
+        j = np.array([rest.j[k] if p is None else p.j for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
+        start = np.concatenate([[0.0], np.cumsum(self.time)[:-1]]) if len(self.time) else np.zeros(0)
+        return Motions(start, self.time.copy(), self.q[:-1].copy(), self.v[:-1], self.a[:-1], t, j)
+
+
+def plan_through(
+    base: Trajectory,
+    limits: SegmentLimits,
+    position_limits: tuple[np.ndarray, np.ndarray],
+    accept: Callable[[State], bool] | None = None,
+    allowed: np.ndarray | None = None,
+) -> ContinuousTrajectory:
+    """The fastest motion the search finds that passes exactly through `base`'s waypoints, at rest at both ends.
+
+    `base` is the point-to-point trajectory it starts from and is never slower than;
+    `accept`, if given, must approve every segment motion (the torque check). With `allowed`
+    (n_points, n_joints) rad, the search then also moves each passing position within it of its
+    waypoint: a zone plan whose segments follow each other.
+    """
+    waypoints = base.waypoints
+    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base)
+    search.run()
+    if allowed is not None:
+        search.allowed = allowed
+        search.run()
+    motions = search.motions()
+    return ContinuousTrajectory(
+        joint_names=base.joint_names,
+        waypoints=waypoints,
+        limits=limits,
+        blend="through" if allowed is None else "zone",
+        motions=motions,
+        waypoint_times=np.concatenate([[0.0], np.cumsum(motions.duration)]),
+        tolerance=np.zeros_like(waypoints) if allowed is None else allowed,
+    )
