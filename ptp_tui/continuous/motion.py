@@ -63,20 +63,16 @@ class Motions:
         one = np.ndim(k) == 0
         index = int(k) if one else np.asarray(k, int)
 
-        def rows(x: np.ndarray) -> np.ndarray:
-            """Motion k's values, (n or 1, n_joints, ...)."""
-            return x[index][None] if one else x[index]
-
-        tau = np.clip(tau, 0.0, rows(self.duration)[:, None])
-        starts = rows(self.phase_states[0])
-        snap = (SNAP * (1.0 + np.abs(rows(self.end))))[:, None, None]
-        bounds = starts[..., 1:]
+        rows = index if one else index[:, None]  # the motion of each time, against (n, n_joints)
+        joints = np.arange(self.p0.shape[1])
+        tau = np.clip(tau, 0.0, np.reshape(self.duration[index], (-1, 1)))
+        bounds = self.phase_states[0][index][..., 1:]
+        snap = np.reshape(SNAP * (1.0 + np.abs(self.end[index])), (-1, 1, 1))
         after = tau[..., None] > bounds + snap if left else tau[..., None] >= bounds - snap
-        pick = after.sum(axis=-1)[..., None]  # 0..6 inside a phase, 7 after the joint's last one
+        pick = after.sum(axis=-1)  # 0..6 inside a phase, 7 after the joint's last one, (n, n_joints)
 
         def take(x: np.ndarray) -> np.ndarray:
-            values = rows(x)
-            return np.take_along_axis(np.broadcast_to(values, pick.shape[:-1] + values.shape[-1:]), pick, axis=-1)[..., 0]
+            return x[rows, joints, pick]
 
         t, j = self.padded
         dt = np.clip(tau - take(self.phase_states[0]), 0.0, take(t))
