@@ -31,6 +31,7 @@ GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
 PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
 
@@ -266,10 +267,18 @@ class PassingSearch:
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
-    def trial(self, k: int, i: int, q: float, v: float, a: float) -> float:
-        """Time of the two segments around waypoint k with joint i passing it at (q, v, a)."""
+    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf) -> float:
+        """Time of the two segments around waypoint k with joint i passing it at (q, v, a); inf where it cannot beat `beat`.
+
+        Segment k takes at least every other joint's own minimum time, which joint i's state does
+        not change (less `SLACK`, for the rest motions' and ruckig's own rounding): if segment k-1
+        with that bound already reaches `beat`, segment k is not solved.
+        """
         here = self.with_state(k, i, q, v, a)
-        return self.estimate(k - 1, self.state(k - 1), here) + self.estimate(k, here, self.state(k + 1))
+        before = self.estimate(k - 1, self.state(k - 1), here)
+        if before + np.delete(self.own[k], i).max(initial=0.0) * (1.0 - SLACK) >= beat:
+            return np.inf
+        return before + self.estimate(k, here, self.state(k + 1))
 
     def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
         """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
@@ -303,7 +312,7 @@ class PassingSearch:
             x = float(min(max(x, low), high))
             if x not in tried:
                 tried.add(x)
-                time = self.trial(k, i, *point(x))
+                time = self.trial(k, i, *point(x), best_time)
                 if time < best_time:
                     best_time, best_x = time, x
 
