@@ -330,6 +330,8 @@ class PassingSearch:
         """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
         here = self.with_state(k, i, q, v, a)
         t0, p0, o0 = self.build(k - 1, self.state(k - 1), here)
+        if t0 == np.inf:  # no need to build the second segment
+            return False
         t1, p1, o1 = self.build(k, here, self.state(k + 1))
         if not t0 + t1 < current - EPS:
             return False
