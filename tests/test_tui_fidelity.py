@@ -16,7 +16,7 @@ from ptp_tui.cli import app as cli
 from ptp_tui.results import trajectory_from_segments
 from ptp_tui.robot import load_robot
 from ptp_tui.tui.session import Session
-from ptp_tui.zone import parse_zone
+from ptp_tui.continuous import parse_zone
 
 runner = CliRunner()
 UR5E_FILE = ROOT / "jobs" / "generated" / "ur5e_001.csv"
