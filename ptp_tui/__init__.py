@@ -9,7 +9,7 @@ from typing import Any
 __version__ = "0.2.0"  # as in pyproject.toml
 
 _EXPORTS = {
-    "load_robot": "ptp_tui.robot",
+    "load_robot": "ptp_tui.robot_folder",
     "read_waypoints": "ptp_tui.waypoints",
     "segment_limits": "ptp_tui.limits",
     "plan": "ptp_tui.planner",

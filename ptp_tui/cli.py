@@ -233,7 +233,7 @@ def plan(
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import plan_robot, trajectory_summary
     from ptp_tui.progress import progress
-    from ptp_tui.robot import load_robot
+    from ptp_tui.robot_folder import load_robot
     from ptp_tui.waypoints import read_waypoints
 
     methods = check_methods(method)
@@ -428,7 +428,7 @@ def limits(
     """Per joint at each configuration: inertia about the axis, gravity torque, rated torque, margin and the
     max velocity, acceleration and jerk (the paper's Tables 2 to 5)."""
     from ptp_tui.api import limits_summary
-    from ptp_tui.robot import load_robot
+    from ptp_tui.robot_folder import load_robot
 
     bot = guarded(2, lambda: load_robot(robot))
     configurations = [guarded(2, lambda t=text: parse_configuration(t, bot, degrees)) for text in at or []]
@@ -621,7 +621,7 @@ def tui(
 ) -> None:
     """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
     from ptp_tui.api import METHODS
-    from ptp_tui.robot import load_robot
+    from ptp_tui.robot_folder import load_robot
     from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
     from ptp_tui.waypoints import read_waypoints
 

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ptp_tui import dynamics
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits
 from ptp_tui.robot import Robot
@@ -81,8 +82,8 @@ def segment_limits(
 
 def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLimits:
     """Per-segment limits from the model at every waypoint (one pinocchio call per waypoint)."""
-    gravity = gravity_torque(robot, waypoints)
-    inertia = inertia_matrix(robot, waypoints)
+    gravity = dynamics.gravity(robot, waypoints)
+    inertia = dynamics.inertia(robot, waypoints)
     at_points = paper_acceleration(robot, waypoints, gravity, inertia)
     paper = np.minimum(at_points[:-1], at_points[1:])
     velocity = np.tile(velocity_limits(robot), (len(paper), 1))
@@ -110,27 +111,6 @@ def velocity_limits(robot: Robot) -> np.ndarray:
 def usable_torque(robot: Robot) -> np.ndarray:
     """Rated torque minus the margin torque h, per joint: T_i = rated_i (1 - margin)."""
     return np.array([j.rated_torque for j in robot.joints]) * (1.0 - robot.torque_margin)
-
-
-def gravity_torque(robot: Robot, q: np.ndarray) -> np.ndarray:
-    """g(q) of eqs. 10, 14, 15 (RNEA at rest), for q of shape (n,) or (k, n)."""
-    import pinocchio as pin
-
-    data = robot.model.createData()
-    rows = np.atleast_2d(q)
-    out = np.array([pin.computeGeneralizedGravity(robot.model, data, x) for x in rows])
-    return out.reshape(np.shape(q))
-
-
-def inertia_matrix(robot: Robot, q: np.ndarray) -> np.ndarray:
-    """Joint-space inertia B(q), motor inertia included (CRBA, symmetrised), (n, n) or (k, n, n)."""
-    import pinocchio as pin
-
-    data = robot.model.createData()
-    rows = np.atleast_2d(q)
-    out = np.array([np.triu(pin.crba(robot.model, data, x)) for x in rows])
-    out = out + np.triu(out, 1).transpose(0, 2, 1)
-    return out.reshape(np.shape(q) + (robot.n_joints,))
 
 
 def paper_acceleration(robot: Robot, q: np.ndarray, gravity: np.ndarray, inertia: np.ndarray) -> np.ndarray:
@@ -178,8 +158,8 @@ def coupled_acceleration(usable: np.ndarray, gravity: np.ndarray, demand: np.nda
 def configuration_limits(robot: Robot, q: np.ndarray) -> ConfigurationLimits:
     """The limits of every joint at configuration q (n,), as `ptp limits` shows them."""
     q = np.asarray(q, float)
-    gravity = gravity_torque(robot, q)
-    inertia = inertia_matrix(robot, q)
+    gravity = dynamics.gravity(robot, q)
+    inertia = dynamics.inertia(robot, q)
     usable = usable_torque(robot)
     holds = np.abs(gravity) < usable
     acceleration = np.where(holds, free_acceleration(robot, q[None], gravity[None], inertia[None])[0], np.nan)

@@ -20,7 +20,8 @@ import polars as pl
 from ptp_tui.consistency import check_columns, check_owned, check_runs, check_samples, check_verify, read_samples, read_verify
 from ptp_tui.errors import PtpError
 from ptp_tui.results import trajectory_from_segments
-from ptp_tui.robot import Robot, load_robot
+from ptp_tui.robot import Robot
+from ptp_tui.robot_folder import load_robot
 from ptp_tui.verify import TOLERANCE, VerifyReport, verify_plan
 
 STATE_COLUMNS = ("q", "qd", "qdd", "qddd")

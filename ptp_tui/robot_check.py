@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ptp_tui.limits import describe, gravity_torque, torque_unit, usable_torque
+from ptp_tui.dynamics import gravity
+from ptp_tui.limits import describe, torque_unit, usable_torque
 from ptp_tui.robot import Joint, Robot
 from ptp_tui.urdf import read_urdf, urdf_joints
 
@@ -75,7 +76,7 @@ def effort_problems(robot: Robot) -> list[Finding]:
 def holding_problems(robot: Robot, samples: int = SAMPLES) -> list[Finding]:
     """Joints whose rated torque minus the margin cannot hold the arm against gravity in part of their range."""
     q = sample_configurations(robot, samples)
-    need = np.abs(gravity_torque(robot, q))
+    need = np.abs(gravity(robot, q))
     usable = usable_torque(robot)
     out = []
     for i, j in enumerate(robot.joints):

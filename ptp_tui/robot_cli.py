@@ -37,7 +37,7 @@ def check(
     """Say what a robot's sheet still takes from the URDF and what in it is implausible (torques that cannot hold
     the arm against gravity, speeds beyond the gearbox or the URDF). Exit 0 plausible, 1 problems, 2 unloadable."""
     from ptp_tui.cli import guarded
-    from ptp_tui.robot import load_robot
+    from ptp_tui.robot_folder import load_robot
     from ptp_tui.robot_check import check_robot
 
     bot = guarded(2, lambda: load_robot(folder))
@@ -55,7 +55,7 @@ def check(
 
 def robot_rows() -> list[dict[str, Any]]:
     """Every robot on the search path as plain data: name, origin, folder, and what it is (or why it is unusable)."""
-    from ptp_tui.robot import load_robot
+    from ptp_tui.robot_folder import load_robot
     from ptp_tui.robot_path import find_robots
 
     rows = []

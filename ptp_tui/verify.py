@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ptp_tui.dynamics import joint_torques
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, State
@@ -231,18 +232,6 @@ def check_times(
     grids = [traj.sample_times(r) for r in set(rates) if r > 0]
     given = np.empty(0) if times is None else np.clip(np.asarray(times, float), 0.0, traj.total_time)
     return np.unique(np.concatenate([*grids, inside, edges, given]))
-
-
-def joint_torques(robot: Robot, state: State) -> np.ndarray:
-    """Joint torques the motion needs: RNEA(q, qd, qdd) plus viscous and Coulomb friction, (n_t, n_joints)."""
-    import pinocchio as pin
-
-    model = robot.model
-    pool = pin.ModelPool(model, 1)
-    tau = pin.rneaInParallel(1, pool, state.q.T.copy(), state.qd.T.copy(), state.qdd.T.copy()).T
-    viscous = np.array([j.viscous_friction for j in robot.joints])
-    coulomb = np.array([j.coulomb_friction for j in robot.joints])
-    return tau + viscous * state.qd + coulomb * np.sign(state.qd)
 
 
 def _torque_limit(robot: Robot, key: str) -> np.ndarray | None:

@@ -15,11 +15,10 @@ from typer.testing import CliRunner
 
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app
+from ptp_tui import dynamics
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import (
     configuration_limits,
-    gravity_torque,
-    inertia_matrix,
     segment_limits,
     usable_torque,
     velocity_limits,
@@ -61,8 +60,8 @@ def planar2_inertia(q):
 @given(configurations("planar2", 1, 5))
 def test_planar2_gravity_and_inertia_match_closed_forms(qs):
     robot = LOADED["planar2"]
-    np.testing.assert_allclose(gravity_torque(robot, qs), [planar2_gravity(q) for q in qs], rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(inertia_matrix(robot, qs), [planar2_inertia(q) for q in qs], rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(dynamics.gravity(robot, qs), [planar2_gravity(q) for q in qs], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(dynamics.inertia(robot, qs), [planar2_inertia(q) for q in qs], rtol=1e-12, atol=1e-14)
 
 
 @pytest.mark.parametrize("name", ROBOT_NAMES)
@@ -72,13 +71,13 @@ def test_gravity_is_rnea_at_rest_and_inertia_is_crba(name, data):
     qs = data.draw(configurations(name, 1, 4))
     model, scratch = robot.model, robot.model.createData()
     zero = np.zeros(robot.n_joints)
-    gravity, inertia = gravity_torque(robot, qs), inertia_matrix(robot, qs)
+    gravity, inertia = dynamics.gravity(robot, qs), dynamics.inertia(robot, qs)
     for q, g, b in zip(qs, gravity, inertia):
         np.testing.assert_allclose(g, pin.rnea(model, scratch, q, zero, zero), rtol=1e-12, atol=1e-12)
         upper = np.triu(pin.crba(model, scratch, q))
         np.testing.assert_allclose(b, upper + np.triu(upper, 1).T, rtol=1e-12, atol=1e-14)
         np.testing.assert_array_equal(b, b.T)
-    np.testing.assert_array_equal(gravity_torque(robot, qs[0]), gravity[0])  # one configuration in, one out
+    np.testing.assert_array_equal(dynamics.gravity(robot, qs[0]), gravity[0])  # one configuration in, one out
 
 
 def test_puma560_matches_the_robotics_toolbox_published_values():
@@ -86,7 +85,7 @@ def test_puma560_matches_the_robotics_toolbox_published_values():
     # toolbox's nominal pose qn = (0, pi/4, pi, 0, pi/4, 0); its inertia includes Jm G^2, as ours does.
     robot = LOADED["puma560"]
     qn = np.array([0, math.pi / 4, math.pi, 0, math.pi / 4, 0])
-    np.testing.assert_allclose(gravity_torque(robot, qn), [0, 31.6399, 6.0351, 0, 0.0283, 0], atol=5e-5)
+    np.testing.assert_allclose(dynamics.gravity(robot, qn), [0, 31.6399, 6.0351, 0, 0.0283, 0], atol=5e-5)
     toolbox = [
         [3.6594, -0.4044, 0.1006, -0.0025, 0.0000, -0.0000],
         [-0.4044, 4.4137, 0.3509, 0.0000, 0.0024, 0.0000],
@@ -95,7 +94,7 @@ def test_puma560_matches_the_robotics_toolbox_published_values():
         [0.0000, 0.0024, 0.0015, 0.0000, 0.1713, 0.0000],
         [-0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.1941],
     ]
-    np.testing.assert_allclose(inertia_matrix(robot, qn), toolbox, atol=5e-5)
+    np.testing.assert_allclose(dynamics.inertia(robot, qn), toolbox, atol=5e-5)
 
 
 def test_inertia_includes_the_reflected_motor_inertia():
@@ -104,7 +103,7 @@ def test_inertia_includes_the_reflected_motor_inertia():
     bare.armature[:] = 0.0
     q = robot.home
     reflected = [j.motor_inertia * j.gear_ratio**2 for j in robot.joints]
-    diag = np.diag(inertia_matrix(robot, q)) - np.diag(pin.crba(bare, bare.createData(), q))
+    diag = np.diag(dynamics.inertia(robot, q)) - np.diag(pin.crba(bare, bare.createData(), q))
     np.testing.assert_allclose(diag, reflected, rtol=1e-12)
 
 

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from ptp_tui.cli import app
-from ptp_tui.limits import gravity_torque, inertia_matrix
+from ptp_tui import dynamics
 from ptp_tui.robot import inertia_problem, load_robot
 from urdfgen import ARM7, write_arm7
 
@@ -60,8 +60,8 @@ def test_locked_fingers_give_the_full_trees_gravity_and_inertia(folder, fraction
     g = pin.computeGeneralizedGravity(full, data, x)[:ARM]
     b = pin.crba(full, data, x)
     b = np.triu(b) + np.triu(b, 1).T
-    np.testing.assert_allclose(gravity_torque(robot, q), g, rtol=1e-11, atol=1e-11)
-    np.testing.assert_allclose(inertia_matrix(robot, q), b[:ARM, :ARM], rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(dynamics.gravity(robot, q), g, rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(dynamics.inertia(robot, q), b[:ARM, :ARM], rtol=1e-11, atol=1e-12)
 
 
 def test_the_sheet_locks_what_init_suggested(folder):

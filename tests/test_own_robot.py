@@ -18,7 +18,8 @@ from typer.testing import CliRunner
 
 from ptp_tui.cli import app
 from ptp_tui.errors import PtpError
-from ptp_tui.limits import gravity_torque, velocity_limits
+from ptp_tui import dynamics
+from ptp_tui.limits import velocity_limits
 from ptp_tui.robot import load_robot
 from urdfgen import ARM7, arm7_urdf, write_arm7
 
@@ -94,7 +95,7 @@ def test_locked_fingers_weigh_on_the_arm_as_pinocchio_says_of_the_whole_tree(tmp
     for q in rng.uniform(low, -low + [0, 0, 0, 0.2, 0, 0, 0], (20, 7)):
         q_full = np.concatenate([[math.cos(q[0]), math.sin(q[0])], q[1:], [0.03, 0.03]])
         expected = pin.computeGeneralizedGravity(full, full.createData(), q_full)[:7]
-        np.testing.assert_allclose(gravity_torque(robot, q), expected, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(dynamics.gravity(robot, q), expected, rtol=1e-12, atol=1e-12)
 
 
 def test_init_never_replaces_an_existing_sheet(gen7):

@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 
 from ptp_tui.errors import PtpError
-from ptp_tui.limits import gravity_torque
+from ptp_tui import dynamics
 from ptp_tui.robot import load_robot
 from robotdata import ROBOTS, variant
 
@@ -49,13 +49,13 @@ def test_lift_carries_every_mass_and_the_payload():
     rng = np.random.default_rng(7)
     low, high = arm7.position_limits
     for q in rng.uniform(low, high, (20, 7)):
-        assert gravity_torque(arm7, q)[0] == pytest.approx((25.3 + 2.0) * G, rel=1e-12)
+        assert dynamics.gravity(arm7, q)[0] == pytest.approx((25.3 + 2.0) * G, rel=1e-12)
 
 
 def test_sheet_gravity_goes_into_the_model(tmp_path):
     mars = load_robot(variant(tmp_path, "planar2", {"gravity = [0.0, 0.0, -9.81]": "gravity = [0.0, 0.0, -3.71]"}))
     q = np.array([0.4, -1.1])
-    assert gravity_torque(mars, q)[1] == pytest.approx(planar2_elbow_gravity(q, 3.71), rel=1e-12)
+    assert dynamics.gravity(mars, q)[1] == pytest.approx(planar2_elbow_gravity(q, 3.71), rel=1e-12)
 
 
 def test_payload_hangs_at_the_flange_frame(tmp_path):
@@ -64,7 +64,7 @@ def test_payload_hangs_at_the_flange_frame(tmp_path):
     rng = np.random.default_rng(3)
     for q in rng.uniform([-3, -2.5], [3, 2], (20, 2)):
         # tool0 is 0.3 m along link 2, the payload's centre of mass 0.05 m beyond it
-        assert gravity_torque(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q, G, 1.5, 0.35), rel=1e-12)
+        assert dynamics.gravity(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q, G, 1.5, 0.35), rel=1e-12)
 
 
 def test_payload_without_tool0_hangs_at_the_last_link(tmp_path):
@@ -74,7 +74,7 @@ def test_payload_without_tool0_hangs_at_the_last_link(tmp_path):
     table = '[payload]\nmass = 1.5\ncom = [0.05, 0.0, 0.0]\n\n'
     loaded = load_robot(variant(tmp_path, "planar2", {PAYLOAD: table + PAYLOAD}, urdf=urdf))
     q = np.array([0.2, 0.9])
-    assert gravity_torque(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q, G, 1.5, 0.05), rel=1e-12)
+    assert dynamics.gravity(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q, G, 1.5, 0.05), rel=1e-12)
 
 
 def test_payload_inertia_adds_about_the_axis(tmp_path, planar2):
@@ -100,7 +100,7 @@ def test_continuous_joint_is_revolute_within_the_sheets_limits_or_none(tmp_path,
     np.testing.assert_array_equal(low, [-3.0, -math.inf])  # the URDF's 2.5 no longer applies; no sheet minimum
     np.testing.assert_array_equal(high, [3.0, 2.0])  # the sheet's position_max
     q = np.array([0.3, 7.0])  # beyond a turn
-    assert gravity_torque(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q), rel=1e-12)
+    assert dynamics.gravity(loaded, q)[1] == pytest.approx(planar2_elbow_gravity(q), rel=1e-12)
 
 
 def test_malformed_xml_names_the_file_and_line(tmp_path):

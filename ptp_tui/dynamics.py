@@ -1,0 +1,45 @@
+"""Rigid-body dynamics of a dynamic robot, in pinocchio's free-function style: g(q), B(q), joint torques.
+
+Each takes the loaded `Robot` (its pinocchio model has the motor armature, payload and
+gravity of the drive sheet in it) and arrays in SI units; pinocchio is imported on first use.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ptp_tui.planner import State
+from ptp_tui.robot import Robot
+
+
+def gravity(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """g(q) of eqs. 10, 14, 15 (RNEA at rest), for q of shape (n,) or (k, n)."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    rows = np.atleast_2d(q)
+    out = np.array([pin.computeGeneralizedGravity(robot.model, data, x) for x in rows])
+    return out.reshape(np.shape(q))
+
+
+def inertia(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """Joint-space inertia B(q), motor inertia included (CRBA, symmetrised), (n, n) or (k, n, n)."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    rows = np.atleast_2d(q)
+    out = np.array([np.triu(pin.crba(robot.model, data, x)) for x in rows])
+    out = out + np.triu(out, 1).transpose(0, 2, 1)
+    return out.reshape(np.shape(q) + (robot.n_joints,))
+
+
+def joint_torques(robot: Robot, state: State) -> np.ndarray:
+    """Joint torques the motion needs: RNEA(q, qd, qdd) plus viscous and Coulomb friction, (n_t, n_joints)."""
+    import pinocchio as pin
+
+    model = robot.model
+    pool = pin.ModelPool(model, 1)
+    tau = pin.rneaInParallel(1, pool, state.q.T.copy(), state.qd.T.copy(), state.qdd.T.copy()).T
+    viscous = np.array([j.viscous_friction for j in robot.joints])
+    coulomb = np.array([j.coulomb_friction for j in robot.joints])
+    return tau + viscous * state.qd + coulomb * np.sign(state.qd)
