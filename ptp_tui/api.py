@@ -3,59 +3,17 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ptp_tui.continuous import ContinuousTrajectory
-from ptp_tui.limits import segment_limits
-from ptp_tui.planner import METHODS as POINT_TO_POINT
-from ptp_tui.planner import Trajectory, plan
+from ptp_tui.options import PlanOptions
+from ptp_tui.pipeline import METHODS, plan_file, plan_robot  # noqa: F401  (METHODS, plan_robot: the API's names)
+from ptp_tui.pipeline import PlannedRun as CheckedPlan
+from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot
 from ptp_tui.zone import Zone
-
-if TYPE_CHECKING:
-    from ptp_tui.torque_safe import TorqueSafePlan
-    from ptp_tui.verify import VerifyReport
-
-METHODS = (*POINT_TO_POINT, "continuous")  # every method plan_robot plans with
-
-
-def plan_robot(
-    robot: Robot,
-    positions: np.ndarray,
-    method: str = "proposed",
-    config: str | None = None,
-    accel: str = "paper",
-    blend: str = "through",
-    zone: Zone | None = None,
-) -> Trajectory | ContinuousTrajectory:
-    """Plan `positions` (n_points, n_joints, rad) on `robot` with its limits per segment.
-
-    The continuous method passes intermediate waypoints in motion: exactly (`blend`
-    "through") or within `zone` ("zone"), see `ptp_tui.continuous`.
-    """
-    limits = segment_limits(robot, positions, config, accel)
-    if method == "continuous":
-        from ptp_tui.continuous import plan_on_robot
-
-        return plan_on_robot(robot, np.asarray(positions, float), limits, blend, zone)
-    return plan(positions, limits, robot.joint_names, method)
-
-
-@dataclass(frozen=True)
-class CheckedPlan:
-    """What `plan_checked` returns: the trajectory, what made it torque-safe and its verification report."""
-
-    trajectory: Trajectory | ContinuousTrajectory
-    report: VerifyReport | None  # None with verify=False
-    torque_safe: TorqueSafePlan | None  # None with torque_safe=False
-
-    @property
-    def ok(self) -> bool:
-        """True when the trajectory was verified and passed every check."""
-        return self.report is not None and self.report.ok
 
 
 def plan_checked(
@@ -71,18 +29,12 @@ def plan_checked(
     verify: bool = True,
     rate: float = 1000.0,
 ) -> CheckedPlan:
-    """Plan, make torque-safe (if asked) and verify in one call, as `ptp plan [--torque-safe]` does.
+    """Plan, make torque-safe (if asked) and verify in one call, as `ptp plan [--torque-safe]` does (pipeline.py).
 
     `rate` (Hz) is the sample grid of the torque and limit checks, on top of every phase boundary.
     """
-    from ptp_tui.torque_safe import torque_safe_plans
-    from ptp_tui.verify import verify_plan
-
-    traj = plan_robot(robot, positions, method, config, accel, blend, zone)
-    safe = torque_safe_plans(robot, [traj], config, accel, rate)[0] if torque_safe else None
-    traj = safe.trajectory if safe is not None else traj
-    report = verify_plan(robot, traj, config, accel, rate) if verify else None
-    return CheckedPlan(traj, report, safe)
+    options = PlanOptions((method,), config, accel, blend, zone, rate, torque_safe, verify)
+    return plan_file(robot, positions, options).runs[0]
 
 
 def segment_summary(traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:

@@ -12,7 +12,7 @@ import math
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, Any, Callable, Iterator, NoReturn
+from typing import Annotated, Any, Callable, Iterator, NoReturn, Sequence
 
 import typer
 from typer.core import TyperGroup
@@ -178,38 +178,6 @@ RateOpt = Annotated[
 ]
 
 
-def check_rate(rate: float) -> float:
-    if not math.isfinite(rate) or rate < 0:
-        fail(f"--rate must be a finite number of Hz, at least 0 (got {rate})", 2)
-    return rate
-
-
-def check_methods(methods: list[str] | None) -> list[str]:
-    from ptp_tui.api import METHODS
-
-    chosen = list(dict.fromkeys(methods or ["proposed"]))
-    for m in chosen:
-        if m not in METHODS:
-            fail(f"--method {m!r} is unknown; expected one of {', '.join(METHODS)}", 2)
-    return chosen
-
-
-def check_blend(methods: list[str], blend: str, tolerance: str | None) -> Any:
-    """The zone of --blend zone --tolerance T (None for through); --blend and --tolerance need the continuous method."""
-    from ptp_tui.continuous import BLENDS
-    from ptp_tui.zone import parse_zone
-
-    if blend not in BLENDS:
-        fail(f"--blend {blend!r} is unknown; expected one of {', '.join(BLENDS)}", 2)
-    if (blend != "through" or tolerance is not None) and "continuous" not in methods:
-        fail("--blend and --tolerance apply to --method continuous", 2)
-    if blend == "zone" and tolerance is None:
-        fail("--blend zone needs --tolerance: rad (0.01), rad per joint (0.01,0.02,...) or a percentage (10%)", 2)
-    if blend == "through" and tolerance is not None:
-        fail("--tolerance applies to --blend zone (through passes every waypoint exactly)", 2)
-    return guarded(2, lambda: parse_zone(tolerance)) if blend == "zone" else None
-
-
 @app.command()
 def plan(
     waypoints: Annotated[Path, typer.Argument(help="Waypoint file: CSV with a header of joint names, or parquet.")],
@@ -231,32 +199,23 @@ def plan(
     tolerance: ToleranceOpt = None,
 ) -> None:
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
-    from ptp_tui.api import plan_robot, trajectory_summary
+    from ptp_tui.api import trajectory_summary
+    from ptp_tui.options import PlanOptions, check_options
+    from ptp_tui.pipeline import plan_file
     from ptp_tui.progress import progress
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.waypoints import read_waypoints
 
-    methods = check_methods(method)
-    check_rate(rate)
-    zone = check_blend(methods, blend, tolerance)
+    wanted = PlanOptions(tuple(method or ()), config, accel, blend, tolerance, rate, torque_safe, verify, degrees)
+    options = guarded(2, lambda: check_options(wanted))
     if out is not None:
         guarded(2, lambda: refuse_own_output(waypoints, out))
     bot = guarded(2, lambda: load_robot(robot))
-    steps = 1 + len(methods) + torque_safe + verify + (out is not None)
+    steps = 1 + len(options.methods) + torque_safe + verify + (out is not None)
     with progress(f"planning {waypoints.name}", steps) as step:  # a bar on a terminal only
         points = step(guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic)))
-        trajs = guarded(2, lambda: [step(plan_robot(bot, points.positions, m, config, accel, blend, zone)) for m in methods])
-        safe = []
-        if torque_safe:
-            from ptp_tui.torque_safe import torque_safe_plans
-
-            safe = step(guarded(2, lambda: torque_safe_plans(bot, trajs, config, accel, rate)))
-        trajs = [s.trajectory for s in safe] or trajs
-        if out is not None and rate > 0:  # a rate too high for the motion fails now, not after verification
-            from ptp_tui.results import check_sample_rows
-
-            guarded(2, lambda: [check_sample_rows(t, rate, str(waypoints)) for t in trajs])
-        reports = step(guarded(2, lambda: verify_plans(bot, trajs, config, accel, rate))) if verify else []
+        planned = guarded(2, lambda: plan_file(bot, points.positions, options, step, sample_check(out, rate, str(waypoints))))
+        trajs, safe, reports = planned.trajectories, planned.torque_safe, planned.reports
         if out is not None:
             from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
@@ -293,11 +252,17 @@ def refuse_own_output(waypoints: Path, out: Path) -> None:
         raise PtpError(f"{waypoints}: is an output of --out {out}; an input is never overwritten, give another --out")
 
 
-def verify_plans(bot: Any, trajs: list, config: str | None, accel: str, rate: float) -> list:
-    """The verification report of every trajectory against the robot's own limits (verify.py)."""
-    from ptp_tui.verify import verify_plans
+def sample_check(out: Path | None, rate: float, source: str) -> Callable[[Sequence[Any]], None] | None:
+    """With --out and samples: refuse, before verification, a rate too high for the motion to write."""
+    if out is None or rate == 0:
+        return None
+    from ptp_tui.results import check_sample_rows
 
-    return verify_plans(bot, trajs, config, accel, rate)
+    def check(trajs: Sequence[Any]) -> None:
+        for t in trajs:
+            check_sample_rows(t, rate, source)
+
+    return check
 
 
 def check_summaries(safe: list, reports: list) -> dict[str, Any]:
@@ -621,12 +586,13 @@ def tui(
 ) -> None:
     """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
     from ptp_tui.api import METHODS
+    from ptp_tui.options import PlanOptions, check_options
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
     from ptp_tui.waypoints import read_waypoints
 
-    methods = tuple(check_methods(method or list(METHODS)))
-    zone = check_blend(list(methods), blend, tolerance)
+    options = guarded(2, lambda: check_options(PlanOptions(tuple(method or METHODS), blend=blend, tolerance=tolerance)))
+    methods, zone = options.methods, options.zone
     if path is not None and not path.exists():
         fail(f"{path}: no such results folder or waypoint file", 1)
     session = Session()
