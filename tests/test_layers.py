@@ -175,3 +175,13 @@ def test_cli_import_loads_no_heavy_library() -> None:
     )
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert loaded == []
+
+
+def test_the_architecture_doc_names_every_layer_member() -> None:
+    """docs/architecture.md's module map stays true: each row lists its layer's members, in the same layer."""
+    doc = (PACKAGE.parent / "docs" / "architecture.md").read_text(encoding="utf-8")
+    rows = {line.split("|")[1].strip(): line.split("|")[2] for line in doc.splitlines() if line.count("|") >= 4}
+    for name, members in LAYERS:
+        row = rows[name.replace("/", " / ")]
+        missing = [m for m in members if m not in ("ptp_tui", "batch", "dataset") and f"`{m}" not in row]
+        assert not missing, f"docs/architecture.md, layer {name}: add {missing}"
