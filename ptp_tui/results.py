@@ -18,6 +18,7 @@ import polars as pl
 from ptp_tui.atomic import replace_all, write_reason
 from ptp_tui.continuous import ContinuousTrajectory, Motions
 from ptp_tui.errors import PtpError, WriteError
+from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, Trajectory
 from ptp_tui.profile import Profiles
 from ptp_tui.robot import Robot
@@ -369,7 +370,7 @@ def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
 
 
 def write_plan(
-    trajs: list, out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None,
+    trajs: list[Motion], out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None,
     robot: Robot | None = None,
 ) -> None:
     """Write the segments (with the `run` parameters), at a positive rate the samples (with torques on a `robot`

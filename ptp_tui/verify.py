@@ -23,6 +23,7 @@ import numpy as np
 from ptp_tui.dynamics import joint_torques
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
+from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
 
@@ -126,7 +127,7 @@ def _badness(f: Finding) -> float:
 
 
 def verify(
-    traj: Any,
+    traj: Motion,
     robot: Robot,
     limits: SegmentLimits,
     rate: float = RATE,
@@ -165,7 +166,7 @@ def verify(
 
 
 def verify_plan(
-    robot: Robot, traj: Any, config: str | None = None, accel: str = "paper", rate: float = RATE,
+    robot: Robot, traj: Motion, config: str | None = None, accel: str = "paper", rate: float = RATE,
     times: np.ndarray | None = None,
 ) -> VerifyReport:
     """Verify `traj` against `robot`'s own limits at the trajectory's waypoints (what `ptp plan` checks)."""
@@ -173,7 +174,7 @@ def verify_plan(
 
 
 def verify_plans(
-    robot: Robot, trajs: list, config: str | None = None, accel: str = "paper", rate: float = RATE
+    robot: Robot, trajs: list[Motion], config: str | None = None, accel: str = "paper", rate: float = RATE
 ) -> list[VerifyReport]:
     """`verify_plan` of every trajectory; one whose motion equals an earlier one's (two methods that plan the
     same, as every segment does under coupled limits) takes that report, under its own method's name."""
@@ -214,7 +215,7 @@ def report_summary(report: VerifyReport) -> dict[str, Any]:
 
 
 def check_times(
-    traj: Any, rates: tuple[float, ...] = (RATE,), per_phase: int = PER_PHASE, times: np.ndarray | None = None
+    traj: Motion, rates: tuple[float, ...] = (RATE,), per_phase: int = PER_PHASE, times: np.ndarray | None = None
 ) -> np.ndarray:
     """Sample times: the grid of each positive rate in `rates` (Hz), `per_phase` points inside every phase,
     both sides of every phase boundary, and any given `times` within the motion."""
@@ -349,7 +350,7 @@ def _group_argmax(score: np.ndarray, seg: np.ndarray, n_seg: int) -> np.ndarray:
     return best
 
 
-def _continuity(traj: Any, tolerance: float, n_seg: int) -> dict[str, tuple[np.ndarray, ...]]:
+def _continuity(traj: Motion, tolerance: float, n_seg: int) -> dict[str, tuple[np.ndarray, ...]]:
     """Jumps of q, qd and qdd across every interior phase boundary.
 
     Each side is extrapolated to the boundary from EDGE away with its own derivatives
@@ -380,7 +381,7 @@ def _extrapolate(state: State, order: int, h: float) -> np.ndarray:
     return sum(x * (h**k / math.factorial(k)) for k, x in enumerate(terms))
 
 
-def _waypoints(traj: Any, tolerance: float, n_seg: int) -> tuple[np.ndarray, ...]:
+def _waypoints(traj: Motion, tolerance: float, n_seg: int) -> tuple[np.ndarray, ...]:
     """Distance from the motion to every waypoint at its time; waypoint i belongs to the segment it ends.
 
     A trajectory that rounds its corners (continuous zone blending) declares in its
