@@ -178,6 +178,20 @@ RateOpt = Annotated[
 ]
 
 
+def check_methods(methods: list[str] | None) -> list[str]:
+    """The --method choices, checked and each once (none: proposed), by options.check_options."""
+    from ptp_tui.options import PlanOptions, check_options
+
+    return list(guarded(2, lambda: check_options(PlanOptions(tuple(methods or ())))).methods)
+
+
+def check_blend(methods: list[str], blend: str, tolerance: str | None) -> Any:
+    """The zone of --blend zone --tolerance T (None for through), checked with the methods by options.check_options."""
+    from ptp_tui.options import PlanOptions, check_options
+
+    return guarded(2, lambda: check_options(PlanOptions(tuple(methods), blend=blend, tolerance=tolerance))).zone
+
+
 @app.command()
 def plan(
     waypoints: Annotated[Path, typer.Argument(help="Waypoint file: CSV with a header of joint names, or parquet.")],
@@ -586,13 +600,12 @@ def tui(
 ) -> None:
     """Browse trajectories, segments, joints and plots in a terminal UI, and try what-if changes."""
     from ptp_tui.api import METHODS
-    from ptp_tui.options import PlanOptions, check_options
-    from ptp_tui.robot_folder import load_robot
+    from ptp_tui.robot import load_robot
     from ptp_tui.tui.session import EXAMPLE, EXAMPLE_ROBOT, Session
     from ptp_tui.waypoints import read_waypoints
 
-    options = guarded(2, lambda: check_options(PlanOptions(tuple(method or METHODS), blend=blend, tolerance=tolerance)))
-    methods, zone = options.methods, options.zone
+    methods = tuple(check_methods(method or list(METHODS)))
+    zone = check_blend(list(methods), blend, tolerance)
     if path is not None and not path.exists():
         fail(f"{path}: no such results folder or waypoint file", 1)
     session = Session()
