@@ -139,8 +139,9 @@ def test_no_new_import_circle() -> None:
 
 def test_known_exceptions_still_exist() -> None:
     """An exception whose edge is gone is removed from the lists, so they stay a true account."""
-    assert KNOWN_UPWARD <= upward(GRAPH)
-    assert KNOWN_CIRCLES <= set(circles(GRAPH))
+    gone_edges = sorted(KNOWN_UPWARD - upward(GRAPH))
+    gone_circles = [sorted(c) for c in KNOWN_CIRCLES - set(circles(GRAPH))]
+    assert not gone_edges and not gone_circles, f"fixed, remove from tests/test_layers.py: {gone_edges} {gone_circles}"
 
 
 @pytest.mark.parametrize(
