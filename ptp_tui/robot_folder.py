@@ -18,7 +18,6 @@ from ptp_tui.errors import PtpError
 from ptp_tui.planner import LIMIT_RANGE
 from ptp_tui.robot import Joint, LockedJoint, Payload, Robot, TabulatedLimits, inertia_problem
 from ptp_tui.robot_path import SHEET, resolve
-from ptp_tui.urdf import attach_model
 
 ROBOT_KEYS = {
     "name", "description", "urdf", "torque_margin", "accel_time", "gravity", "home",
@@ -87,6 +86,8 @@ def _build(folder: Path, where: Path, sheet: dict) -> Robot:
         return robot
     for j in joints:
         _check_drive(where, j)
+    from ptp_tui.urdf import attach_model  # pinocchio loads only for robots with a URDF
+
     return attach_model(robot, folder / str(sheet["urdf"]), where)
 
 

@@ -167,15 +167,24 @@ def test_the_robot_types_do_not_import_the_readers() -> None:
     assert not top & {"ptp_tui.urdf", "ptp_tui.robot_folder"}
 
 
+def loaded_after(statement: str) -> list[str]:
+    """The heavy libraries a fresh interpreter has loaded after running `statement`."""
+    code = (
+        f"import sys\n{statement}\n"
+        "heavy = ('pinocchio', 'polars', 'textual', 'numpy', 'plotext', 'hypothesis')\n"
+        "print(' '.join(sorted({m.split('.')[0] for m in sys.modules} & set(heavy))))\n"
+    )
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+
+
 def test_cli_import_loads_no_heavy_library() -> None:
     """`ptp --help` stays fast: importing the CLI loads no pinocchio, polars, textual, numpy or plotext."""
-    code = (
-        "import sys, ptp_tui.cli\n"
-        "heavy = ('pinocchio', 'polars', 'textual', 'numpy', 'plotext', 'hypothesis')\n"
-        "print(' '.join(sorted(m for m in sys.modules if m.split('.')[0] in heavy)))\n"
-    )
-    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    assert loaded == []
+    assert loaded_after("import ptp_tui.cli") == []
+
+
+def test_a_tabulated_robot_loads_no_pinocchio() -> None:
+    """pinocchio is imported for robots with a URDF only, so planning on a tabulated robot starts fast."""
+    assert loaded_after("from ptp_tui.robot_folder import load_robot; load_robot('paper6')") == ["numpy"]
 
 
 def test_the_architecture_doc_names_every_layer_member() -> None:
