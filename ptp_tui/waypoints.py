@@ -141,9 +141,14 @@ def _text(path: Path) -> str:
 def _parse(body: str, sep: str | None, width: int) -> np.ndarray | None:
     """Every row of the body at once, (n_rows, width); None where numpy refuses it or a value is not finite.
 
-    Lines of white space (and comments) numpy does not skip are blanked only when it needs that.
+    A large file is read by polars' CSV reader first (several times faster); lines of white space (and
+    comments) numpy does not skip are blanked only when it needs that.
     """
-    for text in (body, BLANK_LINES.sub("", body)):
+    rows = _parse_large(body, sep, width)
+    if rows is not None:
+        return rows
+    for blank in (False, True):
+        text = BLANK_LINES.sub("", body) if blank else body
         if not text.strip():
             return np.zeros((0, width))
         try:
@@ -154,6 +159,25 @@ def _parse(body: str, sep: str | None, width: int) -> np.ndarray | None:
             continue
         return rows if rows.shape[1] == width and np.isfinite(rows).all() else None
     return None
+
+
+LARGE = 1 << 20  # characters of a body worth importing polars for
+
+
+def _parse_large(body: str, sep: str | None, width: int) -> np.ndarray | None:
+    """A large body of plain separated numbers read by polars (the same correctly rounded bits as numpy);
+    None for anything else (comments, blank lines, quotes, a bad cell), which numpy then reads or refuses."""
+    if len(body) < LARGE or sep is None:
+        return None
+    import polars as pl
+
+    schema = {f"c{i}": pl.Float64 for i in range(width)}
+    try:
+        frame = pl.read_csv(body.encode(), has_header=False, separator=sep, schema=schema, quote_char=None)
+    except Exception:  # polars raises several types; numpy reads the body again and names what is wrong
+        return None
+    rows = np.ascontiguousarray(frame.to_numpy())
+    return rows if frame.null_count().sum_horizontal().item() == 0 and np.isfinite(rows).all() else None
 
 
 def _rows_by_line(
