@@ -289,7 +289,8 @@ def plan(
 
 def refuse_own_output(waypoints: Path, out: Path) -> None:
     """An input is never an output: refuse a waypoint file that is one of the tables --out would replace."""
-    if any(waypoints.resolve() == (out / f"{t}.parquet").resolve() for t in ("segments", "samples", "verify")):
+    same = os.path.realpath(waypoints)  # not Path.resolve: a symbolic link loop is the reader's one-line error
+    if any(same == os.path.realpath(out / f"{t}.parquet") for t in ("segments", "samples", "verify")):
         raise PtpError(f"{waypoints}: is an output of --out {out}; an input is never overwritten, give another --out")
 
 

@@ -54,7 +54,7 @@ def shown(rows: list[Any], lines: list[str]) -> Iterator[Any]:
     segment numbers jump (also in rows already picked by `shown_segments`), a line in `lines` counts the rest."""
     if len(rows) > LONG:
         rows = rows[:HEAD] + rows[-TAIL:]
-    previous = -1
+    previous = 0  # segments count from 1
     for row in rows:
         if row["segment"] > previous + 1:
             lines.append(f"... {row['segment'] - previous - 1:,} segments not shown (--json and --out hold every one) ...")

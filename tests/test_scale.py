@@ -188,7 +188,7 @@ def test_a_long_table_shows_its_ends_and_json_every_segment(tmp_path):
     assert sum(line.startswith((f"{HEAD + 1:>3} ", f"{HEAD + 1:>5} ")) for line in lines) == 0
     assert sum(line.startswith(("500 ", "  500 ")) for line in lines) == 3
     data = json.loads(runner.invoke(app, ["plan", str(tmp_path / "wp.csv"), "-r", "paper6", "--no-verify", "--json"]).output)
-    assert [s["segment"] for s in data["trajectories"][0]["segments"]] == list(range(500))
+    assert [s["segment"] for s in data["trajectories"][0]["segments"]] == list(range(1, 501))
 
 
 def test_the_summary_of_picked_segments_is_those_rows_of_the_whole(paper6, tmp_path):
