@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -125,19 +126,19 @@ class Trajectory:
     def displacement(self) -> np.ndarray:
         return np.diff(self.waypoints, axis=0)
 
-    @property
+    @cached_property
     def operational_factors(self) -> np.ndarray:
         """VSF_o, ASF_o, JSF_o per segment, shape (n_seg, 3)."""
-        return np.stack([self.vsf.min(axis=1), self.asf.min(axis=1), self.jsf.min(axis=1)], axis=1)
+        return np.stack([row_reduce(np.minimum, f) for f in (self.vsf, self.asf, self.jsf)], axis=1)
 
-    @property
+    @cached_property
     def limiting_joints(self) -> np.ndarray:
         """Per segment, the joint whose velocity, acceleration and jerk limit bounds the plan, (n_seg, 3).
 
         Where no joint scales a quantity down (factor 1), the max-displacement joint's own limit binds.
         """
-        factors = (self.vsf, self.asf, self.jsf)
-        return np.stack([np.where(f.min(axis=1) < 1.0, f.argmin(axis=1), self.max_joint) for f in factors], axis=1)
+        lowest = np.stack([self.vsf.argmin(axis=1), self.asf.argmin(axis=1), self.jsf.argmin(axis=1)], axis=1)
+        return np.where(self.operational_factors < 1.0, lowest, self.max_joint[:, None])
 
     def phase_times(self) -> np.ndarray:
         """Absolute times of every phase boundary of every segment, sorted, unique."""
