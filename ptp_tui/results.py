@@ -168,39 +168,42 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     if isinstance(traj, ContinuousTrajectory):
         return continuous_segments_frame(traj, source, run)
     n_s, n_j = traj.dsf.shape
-
-    def per_segment(values: np.ndarray) -> np.ndarray:
-        return np.repeat(values, n_j)
-
-    def joint_name(index: np.ndarray) -> pl.Series:
-        return names_at(traj.joint_names, np.repeat(index, n_j))
-
     moving = traj.max_joint >= 0
     limiting = np.where(moving[:, None], traj.limiting_joints, -1)
     factors = traj.operational_factors
     p = traj.profiles
+    each = {  # per segment, repeated on its joints' rows below
+        "segment": np.arange(1, n_s + 1, dtype=np.int32),
+        "vsf_o": factors[:, 0], "asf_o": factors[:, 1], "jsf_o": factors[:, 2],
+        "max_joint": names_at(traj.joint_names, traj.max_joint),
+        "v_limited_by": names_at(traj.joint_names, limiting[:, 0]),
+        "a_limited_by": names_at(traj.joint_names, limiting[:, 1]),
+        "j_limited_by": names_at(traj.joint_names, limiting[:, 2]),
+        "planned_velocity": traj.planned.velocity[:, 0], "planned_acceleration": traj.planned.acceleration[:, 0],
+        "start_time": traj.start_times, "duration": p.duration,
+        **{col: getattr(p, field) for field, col in PROFILE_COLUMNS.items()},
+    }
     data = {
         "source": constant(source, pl.String), "method": constant(traj.method, pl.String),
-        "segment": per_segment(np.arange(1, n_s + 1)).astype(np.int32),
         "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
-        "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
+        "joint_index": np.tile(np.arange(n_j, dtype=np.int32), n_s),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
         "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
         "j_limit": traj.limits.jerk.ravel(),
         "vsf": traj.vsf.ravel(), "asf": traj.asf.ravel(), "jsf": traj.jsf.ravel(),
-        "vsf_o": per_segment(factors[:, 0]), "asf_o": per_segment(factors[:, 1]), "jsf_o": per_segment(factors[:, 2]),
-        "max_joint": joint_name(traj.max_joint),
-        "v_limited_by": joint_name(limiting[:, 0]), "a_limited_by": joint_name(limiting[:, 1]),
-        "j_limited_by": joint_name(limiting[:, 2]),
-        "planned_velocity": per_segment(traj.planned.velocity[:, 0]),
-        "planned_acceleration": per_segment(traj.planned.acceleration[:, 0]),
-        "start_time": per_segment(traj.start_times), "duration": per_segment(p.duration),
+        **per_row(each, n_j),
+        **run_columns(run),
+        **{col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()},
     }
-    data.update({col: per_segment(getattr(p, field)) for field, col in PROFILE_COLUMNS.items()})
-    data.update(run_columns(run))
-    data.update({col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()})
     return framed(data, SEGMENT_SCHEMA)
+
+
+def per_row(each: dict[str, Any], n_j: int) -> dict[str, pl.Series]:
+    """Per-segment columns repeated on each of a segment's `n_j` joint rows, by one polars gather (one copy)."""
+    frame = pl.DataFrame(each, schema={c: SEGMENT_SCHEMA[c] for c in each})
+    rows = pl.Series(np.repeat(np.arange(frame.height, dtype=np.uint32), n_j))
+    return {s.name: s for s in frame.select(pl.all().gather(rows)).get_columns()}
 
 
 def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:

@@ -79,3 +79,22 @@ def test_cli_import_loads_no_heavy_library() -> None:
     code = "import sys, ptp_tui.cli; print(sorted({'pinocchio', 'polars', 'textual', 'pandas'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_segments_table_repeats_each_segment_on_its_joint_rows(paper6) -> None:
+    """Per-segment columns gathered once per joint row hold the plan's own bits, and the table re-plans exactly."""
+    from ptp_tui.api import plan_robot
+    from ptp_tui.results import segments_frame, trajectory_from_segments
+
+    points = np.cumsum(np.random.default_rng(3).uniform(-1, 1, (40, 6)), axis=0)
+    points[5] = points[4]  # a segment where nothing moves: no max joint
+    traj = plan_robot(paper6, points, "proposed")
+    frame = segments_frame(traj, "s")
+    n_j = len(traj.joint_names)
+    assert np.array_equal(frame["duration"].to_numpy(), np.repeat(traj.durations, n_j))
+    assert np.array_equal(frame["segment"].to_numpy(), np.repeat(np.arange(1, 40), n_j))
+    names = [None if k < 0 else traj.joint_names[k] for k in traj.max_joint]
+    assert frame["max_joint"].to_list() == [name for name in names for _ in range(n_j)]
+    t = np.linspace(0, traj.total_time, 997)
+    again = trajectory_from_segments(frame).evaluate(t)
+    assert all(np.array_equal(getattr(again, f), getattr(traj.evaluate(t), f)) for f in ("q", "qd", "qdd", "qddd"))
