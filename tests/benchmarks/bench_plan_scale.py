@@ -27,7 +27,7 @@ from wholeprocess import best, checkout, options
 
 SIZES = (20_000, 200_000)
 VERIFIED = 2_000  # segments of the verified plan (1 kHz checks of ~2,500 s of motion)
-BASELINE_UP_TO = 20_000  # segments the baseline is run on (today's code is quadratic beyond)
+BASELINE_UP_TO = 200_000  # segments the baseline is run on (commits before f4dcddd are quadratic beyond 20,000)
 
 
 def ruckig_seconds(points: np.ndarray) -> float:
@@ -36,6 +36,11 @@ def ruckig_seconds(points: np.ndarray) -> float:
     start = time.process_time()
     ruckig_durations(ruckig_inputs(points[:-1], points[1:], limits))
     return time.process_time() - start
+
+
+def megabytes(path: Path) -> float:
+    """The size of a written file in MB (10^6 bytes)."""
+    return path.stat().st_size / 1e6
 
 
 def main() -> None:
@@ -51,17 +56,21 @@ def main() -> None:
             command = ["plan", str(csv), "-r", "paper6", "--rate", "0", "--out", str(tmp / f"out_{n}")]
             command += [] if verified else ["--no-verify"]
             new = best(command, args.repeats)
+            size = megabytes(tmp / f"out_{n}" / "segments.parquet")
             base = best(command, 1, old) if n <= BASELINE_UP_TO else None
+            base_size = megabytes(tmp / f"out_{n}" / "segments.parquet") if base else None
             peer = ruckig_seconds(points)
             rows.append({
                 "command": "plan, verified" if verified else "plan --no-verify", "segments": n,
                 "ptp_tui_cpu_s": new["cpu"], "ptp_tui_wall_s": new["wall"], "peak_rss_mib": new["rss_mib"],
+                "segments_mb": size, "baseline_segments_mb": base_size,
                 "ruckig_loop_cpu_s": peer, "ratio_to_ruckig": new["cpu"] / peer,
                 "baseline_cpu_s": base["cpu"] if base else None,
                 "speed-up": base["cpu"] / new["cpu"] if base else None,
             })
             print(rows[-1], flush=True)
     columns = {"command": "", "segments": ",", "ptp_tui_cpu_s": ".2f", "ptp_tui_wall_s": ".2f", "peak_rss_mib": ".0f",
+               "segments_mb": ".1f", "baseline_segments_mb": ".1f",
                "ruckig_loop_cpu_s": ".2f", "ratio_to_ruckig": ".2f", "baseline_cpu_s": ".2f", "speed-up": ".1f"}
     title = f"ptp plan, whole process, against ruckig's Python loop and {args.baseline} (CPU s, best of {args.repeats})"
     report("plan_scale", title, rows, columns, {"baseline": args.baseline}, args.json)
