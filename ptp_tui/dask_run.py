@@ -10,11 +10,14 @@ local executor writes.
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Callable
 from dataclasses import replace
 
 from ptp_tui.errors import PtpError
-from ptp_tui.jobs import Batch, Outcome, chunks, die_with_parent, run_chunk, split_skipped
+from ptp_tui.jobs import (
+    Batch, Outcome, chunks, die_with_parent, ignore_stop_signals, run_chunk, split_skipped, stop_signals_ignored,
+)
 
 
 def run_dask(
@@ -29,9 +32,11 @@ def run_dask(
     task = replace(batch, inputs=())
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
-        )
+        with stop_signals_ignored():  # inherited by its worker processes: no KeyboardInterrupt while they start
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+            )  # no dashboard, and no warning of a busy dashboard port
     try:
         client = Client(cluster or scheduler, timeout="20s")
     except OSError as exc:
@@ -40,7 +45,7 @@ def run_dask(
         if cluster is not None:  # its nannies and workers die with this process, so none writes without the lock
             from distributed.diagnostics.plugin import NannyPlugin, WorkerPlugin
 
-            client.register_plugin(type("DieWithNanny", (WorkerPlugin,), {"setup": lambda self, worker: die_with_parent()})())
+            client.register_plugin(type("DieWithNanny", (WorkerPlugin,), {"setup": lambda self, worker: own_worker()})())
             client.register_plugin(type("DieWithBatch", (NannyPlugin,), {"setup": lambda self, nanny: die_with_parent()})())
         todo, outcomes = split_skipped(batch, force, report)
         futures = [client.submit(run_chunk, task, items, True, pure=False) for items in chunks(todo, fail_fast)]
@@ -64,3 +69,12 @@ def collect(done: list[Outcome], outcomes: list[Outcome], report: Callable[[Outc
     for outcome in done:
         outcomes.append(outcome)
         report(outcome)
+
+
+def own_worker() -> None:
+    """In each worker of the batch's own cluster: Ctrl-C of the terminal is the batch's to answer (it cancels the
+    tasks and closes the cluster), so the worker leaves the terminal's process group (polars would answer a
+    Ctrl-C inside a write itself, even an ignored one); and it dies with its nanny."""
+    ignore_stop_signals()
+    os.setpgid(0, 0)
+    die_with_parent()

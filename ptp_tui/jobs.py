@@ -550,12 +550,31 @@ def worker_init(parent: int, stop: Any) -> None:
     signal), then check the parent is still the one that started it (it may have died before that was set)."""
     _parent.append(parent)
     _stop.append(stop)
-    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
-    for signum in held:  # the batch stops its workers through `stop`; a signal here would cut an import or a write
-        signal.signal(signum, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, held)
+    ignore_stop_signals()  # the batch stops its workers through `stop`; a signal here would cut an import or a write
     die_with_parent()
     holds_lock()
+
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+def ignore_stop_signals() -> None:
+    """Ignore Ctrl-C, SIGTERM and SIGHUP in a worker (they may arrive blocked): the batch answers them."""
+    for signum in STOP_SIGNALS:
+        signal.signal(signum, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+
+
+@contextmanager
+def stop_signals_ignored() -> Iterator[None]:
+    """Ctrl-C, SIGTERM and SIGHUP ignored while worker processes are started: they inherit that from the start."""
+    with signals_held():
+        previous = {s: signal.signal(s, signal.SIG_IGN) for s in STOP_SIGNALS}
+        try:
+            yield
+        finally:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
 
 
 def die_with_parent() -> None:
