@@ -31,10 +31,7 @@ class PtpGroup(TyperGroup):
 
     def __init__(self, **attrs: Any) -> None:
         super().__init__(**attrs)
-        for command in self.commands.values():
-            for param in command.params:
-                if param.metavar is None and not getattr(param, "is_flag", False):
-                    param.metavar = param.name.upper()
+        name_values(self.commands.values())
 
     def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
         head = args[: args.index("--")] if "--" in args else args
@@ -59,6 +56,18 @@ def one_line_usage_errors(ctx: Any) -> Iterator[None]:
     except UsageError as exc:
         where = exc.ctx.command_path if exc.ctx is not None else f"{ctx.command_path} {ctx.invoked_subcommand or ''}"
         fail(f"{exc.format_message().rstrip('.')} (see {where.strip()} -h)", 2)
+
+
+def name_values(commands: Any) -> None:
+    """Every option's value named by its parameter (ROBOT, not <str>), every argument by its name alone (TARGETS,
+    not TARGETS <list[str]>), in sub-groups (`ptp robot ...`) too."""
+    for command in commands:
+        name_values(getattr(command, "commands", {}).values())
+        for param in command.params:
+            if param.param_type_name == "argument":
+                param.display_type_rich = lambda ctx: None  # typer's argument help shows the Python type
+            if param.metavar is None and not getattr(param, "is_flag", False):
+                param.metavar = param.name.upper()
 
 
 app = typer.Typer(

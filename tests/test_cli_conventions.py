@@ -139,10 +139,10 @@ def test_help_shows_the_allowed_values(command):
     assert "--blend [through|zone]" in text
 
 
-@pytest.mark.parametrize("command", COMMANDS)
-def test_no_option_shows_a_python_type(command):
-    options = runner.invoke(app, [command, "--help"]).output.split("Options:")[1]
-    assert not re.search(r"<(list\[\w+\]|str|int|float|bool|path)>", options), options
+@pytest.mark.parametrize("command", [*([c] for c in COMMANDS), ["robot", "init"], ["robot", "check"]])
+def test_no_option_or_argument_shows_a_python_type(command):
+    text = runner.invoke(app, [*command, "--help"]).output
+    assert "Options:" in text and not re.search(r"<(list\[\w+\]|str|int|float|bool|path)>", text), text
 
 
 # ---- --debug after the command ----------------------------------------------------------------------
