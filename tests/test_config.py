@@ -132,6 +132,7 @@ def test_the_tui_on_a_results_folder_ignores_a_configured_robot(project, monkeyp
     write(project / "ptp.toml", 'robot = "ur5e"\n')
     opened = []
     monkeypatch.setattr(PtpApp, "run", lambda self: opened.append(self))
+    monkeypatch.setattr("ptp_tui.tui.has_terminal", lambda: True)  # the runner has none
     result = runner.invoke(app, ["tui", "res"])
     assert result.exit_code == 0 and len(opened) == 1, result.output
     assert runner.invoke(app, ["tui", "res", "--robot", "ur5e"]).exit_code == 2

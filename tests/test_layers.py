@@ -19,7 +19,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ptp_tui"
 # Lowest first; a module may import from its own layer and those below it, never from a higher one.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("base", ("ptp_tui", "errors", "names", "json_text", "progress", "atomic", "config", "report")),
-    ("core math", ("profile", "planner", "motion", "continuous", "zone")),
+    ("core math", ("profile", "planner", "motion", "continuous")),
     ("robot", ("robot", "robot_path", "robot_folder", "urdf", "dynamics", "limits", "waypoints", "robot_check",
                "robot_init")),
     ("verify", ("verify", "torque_safe", "verify_text")),
@@ -28,16 +28,12 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("cli/tui", ("cli", "__main__", "robot_cli", "export_commands", "tui")),
 )
 
-# Upward edges of today's code, in files others are reshaping (issue 14 items 1, 4, 5, 7).
+# Upward edges of today's code, in files still to be reshaped (issue 14 items 4, 5, 7).
 KNOWN_UPWARD = {
-    ("continuous", "robot"),  # continuous.py's torque re-check: moves up to the pipeline (item 1)
-    ("continuous", "torque_safe"),
-    ("continuous", "verify"),  # joint_torques: from ptp_tui.dynamics once continuous/ is robot-free
     ("consistency", "jobs"),  # the output folder's layout: moves into dataset.py (item 5)
 }
 # Import circles of today's code (each as its set of modules), same reason.
 KNOWN_CIRCLES = {
-    frozenset({"continuous", "zone"}),  # ptp_tui/continuous/ (item 1)
     frozenset({"cli", "robot_cli", "export_commands"}),  # the command modules take `guarded` from cli
     frozenset({"robot", "robot_folder", "urdf"}),  # robot.load_robot forwards until jobs.py, tui/session.py switch
     frozenset({"jobs", "dask_run"}),  # the executors take the job's types from jobs.py: batch/ (item 4)
