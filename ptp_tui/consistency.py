@@ -84,12 +84,17 @@ def check_verify(frame: pl.DataFrame, traj: Any, source: str, method: str, path:
         )
 
 
-def read_table(path: Path, schema: dict[str, Any], keys: list[str]) -> pl.DataFrame:
-    """A samples or verify part read, typed and free of duplicated rows."""
+def read_parquet(path: Path) -> pl.DataFrame:
+    """A table of a results folder; a file that is not parquet is a user error naming it."""
     try:
-        frame = pl.read_parquet(path)
+        return pl.read_parquet(path)
     except (OSError, pl.exceptions.PolarsError) as exc:
         raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
+
+
+def read_table(path: Path, schema: dict[str, Any], keys: list[str]) -> pl.DataFrame:
+    """A samples or verify part read, typed and free of duplicated rows."""
+    frame = read_parquet(path)
     check_columns(frame, schema, path)
     check_unique(frame, keys, path)
     return frame

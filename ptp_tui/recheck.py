@@ -11,14 +11,19 @@ are the motion that was verified.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import polars as pl
 
-from ptp_tui.consistency import check_columns, check_owned, check_runs, check_samples, check_verify, read_samples, read_verify
+from ptp_tui.consistency import (
+    check_columns, check_owned, check_runs, check_samples, check_verify, read_parquet, read_samples, read_verify,
+)
 from ptp_tui.errors import PtpError
+from ptp_tui.motion import Motion
 from ptp_tui.results import trajectory_from_segments
 from ptp_tui.robot import Robot
 from ptp_tui.robot_folder import load_robot
@@ -64,7 +69,7 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
     """The trajectories of one segments part, with the samples and verification of the same part, each
     checked complete and of exactly these trajectories."""
     segments_path = out_dir / f"segments{part}.parquet"
-    segments = _read(segments_path)
+    segments = read_parquet(segments_path)
     samples_path, verify_path = out_dir / f"samples{part}.parquet", out_dir / f"verify{part}.parquet"
     samples = read_samples(samples_path) if samples_path.is_file() else None
     verified = read_verify(verify_path) if verify_path.is_file() else None
@@ -74,6 +79,27 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
         if table is not None:
             check_owned(table, held, path, segments_path)
     results = []
+    for source, method, run, bot, traj in part_trajectories(out_dir, segments_path, segments, robot, robots):
+        mine = (pl.col("source") == source) & (pl.col("method") == method)
+        written = None if samples is None else samples.filter(mine)
+        if written is not None:
+            check_samples(written, traj, source, method, samples_path)
+        if verified is not None:
+            check_verify(verified.filter(mine), traj, source, method, verify_path)
+        times = None if written is None else np.unique(written["t"].to_numpy())
+        accel = run.get("accel") or "paper"
+        config = run.get("config") if not bot.has_dynamics else None
+        report = verify_plan(bot, traj, config, accel, times=times)
+        error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
+        results.append(Recheck(part, source, method, bot, config, accel, report, error, when))
+    return results
+
+
+def part_trajectories(
+    out_dir: Path, path: Path, segments: pl.DataFrame, robot: str | None, robots: dict[tuple, Robot]
+) -> Iterator[tuple[str, str, dict[str, Any], Robot, Motion]]:
+    """Each (source, method) of the segments part at `path`: its run parameters, the robot they record (or
+    `robot`; loaded once per distinct run in `robots`) and its trajectory, rebuilt exactly, with that robot's joints."""
     for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
         run = frame.row(0, named=True)
         key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
@@ -82,30 +108,9 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
         bot = robots[key]
         traj = trajectory_from_segments(frame)
         if traj.joint_names != bot.joint_names:
-            raise PtpError(
-                f"{out_dir / f'segments{part}.parquet'}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
-                f"robot {bot.name} has {', '.join(bot.joint_names)}"
-            )
-        mine = (pl.col("source") == source) & (pl.col("method") == method)
-        written = None if samples is None else samples.filter(mine)
-        if written is not None:
-            check_samples(written, traj, str(source), str(method), samples_path)
-        if verified is not None:
-            check_verify(verified.filter(mine), traj, str(source), str(method), verify_path)
-        times = None if written is None else np.unique(written["t"].to_numpy())
-        accel = run.get("accel") or "paper"
-        config = run.get("config") if not bot.has_dynamics else None
-        report = verify_plan(bot, traj, config, accel, times=times)
-        error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
-        results.append(Recheck(part, str(source), str(method), bot, config, accel, report, error, when))
-    return results
-
-
-def _read(path: Path) -> pl.DataFrame:
-    try:
-        return pl.read_parquet(path)
-    except (OSError, pl.exceptions.PolarsError) as exc:
-        raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
+            raise PtpError(f"{path}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
+                           f"robot {bot.name} has {', '.join(bot.joint_names)}")
+        yield str(source), str(method), run, bot, traj
 
 
 def recorded_robot(out_dir: Path, given: str | None, run: dict) -> Robot:

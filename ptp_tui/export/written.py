@@ -5,13 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import polars as pl
 
 from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
-from ptp_tui.recheck import recorded_robot
-from ptp_tui.results import trajectory_from_segments
+from ptp_tui.consistency import read_parquet
+from ptp_tui.recheck import part_trajectories
 from ptp_tui.robot import Robot
 
 
@@ -45,24 +44,12 @@ def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
 
 
 def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple, Robot]) -> list[Written]:
-    try:
-        segments = pl.read_parquet(path)
-    except (OSError, pl.exceptions.PolarsError) as exc:
-        raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
+    """The trajectories of one segments part, each named for its input (batch part or file stem) and method."""
     part = path.name[len("segments-"):-len(".parquet")]
-    found = []
-    for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
-        run = frame.row(0, named=True)
-        key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
-        if key not in robots:
-            robots[key] = recorded_robot(out_dir, robot, run)
-        traj = trajectory_from_segments(frame)
-        if traj.joint_names != robots[key].joint_names:
-            raise PtpError(f"{path}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
-                           f"robot {robots[key].name} has {', '.join(robots[key].joint_names)}")
-        name = f"{part or Path(str(source)).stem}.{method}"
-        found.append(Written(name, str(source), str(method), traj, robots[key]))
-    return found
+    return [
+        Written(f"{part or Path(source).stem}.{method}", source, method, traj, bot)
+        for source, method, _, bot, traj in part_trajectories(out_dir, path, read_parquet(path), robot, robots)
+    ]
 
 
 def check_targets(paths: list[Path], force: bool) -> None:
