@@ -41,6 +41,7 @@ from typing import Any
 
 from ptp_tui.atomic import signals_held
 from ptp_tui.errors import PtpError, WriteError
+from ptp_tui.options import Naming, PlanOptions, check_options, check_rate
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
 JOB_KEYS = {
@@ -51,16 +52,8 @@ TABLES = ("samples", "verify", "segments")
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
 RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: its runs rows, as JSON
 SIZES_KEY = "ptp_part_sizes"  # parquet metadata of a segments part: the byte size of the input's other parts
-MAX_RATE = 1e6  # Hz: samples 1 us apart; finer than any drive's cycle, and no motion would fit results.MAX_SAMPLE_ROWS
 LOCK = ".lock"
 CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified and written one by one
-
-
-def available_methods() -> tuple[str, ...]:
-    """Every planning method a job may name: the one place where methods are looked up."""
-    from ptp_tui.api import METHODS
-
-    return tuple(METHODS)
 
 
 @dataclass(frozen=True)
@@ -81,6 +74,12 @@ class Job:
     verify: bool = True
     degrees: bool = False
     torque_safe: bool = False  # point-to-point segments beyond rated torque slowed until they pass (torque_safe.py)
+
+    @property
+    def options(self) -> PlanOptions:
+        """How every input of the job is planned, as `ptp plan` takes it."""
+        return PlanOptions(self.methods, self.config, self.accel, self.blend, self.tolerance, self.rate,
+                           self.torque_safe, self.verify, self.degrees)
 
 
 def read_job(path: str | Path) -> Job:
@@ -116,7 +115,7 @@ def read_job(path: str | Path) -> Job:
         accel=_text(path, "accel", raw.get("accel", "paper")),
         blend=_text(path, "blend", raw.get("blend", "through")),
         tolerance=_tolerance(path, raw["tolerance"]) if "tolerance" in raw else None,
-        rate=_rate(path, raw.get("rate", 0.0)),
+        rate=check_rate(raw.get("rate", 0.0), Naming(str(path))),
         verify=_flag(path, "verify", raw.get("verify", True)),
         degrees=_flag(path, "degrees", raw.get("degrees", False)),
         torque_safe=_flag(path, "torque_safe", raw.get("torque_safe", False)),
@@ -124,38 +123,12 @@ def read_job(path: str | Path) -> Job:
 
 
 def check_job(where: str | Path, **values: Any) -> Job:
-    """A Job from already typed values, checking the choices that do not depend on the robot."""
-    from ptp_tui.limits import ACCEL_MODES
-
-    job = Job(**{**values, "methods": tuple(dict.fromkeys(values.get("methods") or ("proposed",)))})
-    known = available_methods()
-    for m in job.methods:
-        if m not in known:
-            raise PtpError(f"{where}: method {m!r} is unknown; expected one of {', '.join(known)}")
-    if job.accel not in ACCEL_MODES:
-        raise PtpError(f"{where}: accel {job.accel!r} is unknown; expected one of {', '.join(ACCEL_MODES)}")
+    """A Job from already typed values, checking the choices that do not depend on the robot (options.check_options)."""
+    job = Job(**values)
+    checked = check_options(job.options, str(where))
     if not job.inputs:
         raise PtpError(f"{where}: no inputs; give waypoint files or globs")
-    job_zone(where, job)
-    return job
-
-
-def job_zone(where: str | Path, job: Job) -> Any:
-    """The job's zone for zone blending (None for through), checking blend and tolerance as `ptp plan` does."""
-    from ptp_tui.continuous import BLENDS, parse_zone
-
-    if job.blend not in BLENDS:
-        raise PtpError(f"{where}: blend {job.blend!r} is unknown; expected one of {', '.join(BLENDS)}")
-    if (job.blend != "through" or job.tolerance is not None) and "continuous" not in job.methods:
-        raise PtpError(f"{where}: blend and tolerance apply to the continuous method; add it to methods")
-    if job.blend == "zone" and job.tolerance is None:
-        raise PtpError(f"{where}: blend zone needs a tolerance: rad (0.01), rad per joint (0.01,0.02,...) or 10%")
-    if job.blend == "through" and job.tolerance is not None:
-        raise PtpError(f"{where}: tolerance applies to blend zone (through passes every waypoint exactly)")
-    try:
-        return parse_zone(job.tolerance) if job.blend == "zone" else None
-    except PtpError as exc:
-        raise PtpError(f"{where}: {exc}") from None
+    return replace(job, methods=checked.methods, rate=checked.rate)
 
 
 def _text(where: Path, key: str, value: Any) -> str:
@@ -180,14 +153,6 @@ def _tolerance(where: Path, value: Any) -> str:
     if isinstance(value, bool) or not isinstance(value, (str, int, float)):
         raise PtpError(f"{where}: tolerance must be a number of rad or a string (0.01,0.02,... or 10%), got {value!r}")
     return str(value)
-
-
-def _rate(where: Path | str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-        raise PtpError(f"{where}: rate must be a finite number of Hz, at least 0 (0: no samples), got {value!r}")
-    if value > MAX_RATE:
-        raise PtpError(f"{where}: rate {value:g} Hz is more than {MAX_RATE:g} Hz; no input could be sampled at it")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -520,7 +485,7 @@ def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Pr
     if ready and method in ready.trajectories:
         traj, seconds = ready.trajectories[method], ready.seconds[method]
     else:
-        traj = plan_robot(robot, positions, method, job.config, job.accel, job.blend, job_zone(batch.job.name, job))
+        traj = plan_robot(robot, positions, method, job.config, job.accel, job.blend, job.options.zone)
         seconds = time.perf_counter() - start
     if job.torque_safe:
         from ptp_tui.torque_safe import torque_safe_plans
@@ -917,6 +882,6 @@ def direct_job(
     """A job from waypoint files or globs named on the command line (relative to the current folder)."""
     return check_job(
         "ptp batch", name="batch", robot=robot, inputs=tuple(patterns), folder=Path.cwd(), output=output.resolve(),
-        config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=_rate("ptp batch", rate),
+        config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=check_rate(rate, Naming("ptp batch")),
         degrees=degrees, verify=verify, blend=blend, tolerance=tolerance, torque_safe=torque_safe,
     )

@@ -51,7 +51,7 @@ def test_the_check_names_flags_or_the_file_and_its_keys(case):
 
 @pytest.mark.parametrize("case", [c for c in BAD if c != "bad tolerance"])
 def test_job_files_refuse_what_the_one_check_refuses(case):
-    """jobs.check_job says the same as check_options with the job file named (until it calls it itself)."""
+    """jobs.check_job says the same as check_options with the job file named (it calls it)."""
     options, _, key_text = BAD[case]
     fields = dict(methods=options.methods, accel=options.accel, blend=options.blend, tolerance=options.tolerance)
     if options.rate == 1000.0:
