@@ -427,6 +427,7 @@ def plan_and_write(
     it again; the methods that planned are written all the same (verify.parquet says where one fails)."""
     import polars as pl
 
+    from ptp_tui.pipeline import verify_runs
     from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
     from ptp_tui.waypoints import read_waypoints
 
@@ -455,7 +456,7 @@ def plan_and_write(
         raise failure
     trajs = list(planned.values())
     frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs])} if job.rate > 0 else {}
-    reports = verify_all(robot, trajs, job) if job.verify else []
+    reports = verify_runs(robot, trajs, job.options) if job.verify else []
     for method, report in zip(planned, reports):
         rows[method]["verified"] = report.ok
         if not report.ok:
@@ -479,6 +480,7 @@ def plan_and_write(
 def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:
     """One method's trajectory of an input (taken from `ready` if planned together) and its planning time (s)."""
     from ptp_tui.api import plan_robot
+    from ptp_tui.pipeline import make_torque_safe
 
     job = batch.job
     start = time.perf_counter()
@@ -488,19 +490,10 @@ def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Pr
         traj = plan_robot(robot, positions, method, job.config, job.accel, job.blend, job.options.zone)
         seconds = time.perf_counter() - start
     if job.torque_safe:
-        from ptp_tui.torque_safe import torque_safe_plans
-
         start = time.perf_counter()
-        (safe,) = torque_safe_plans(robot, [traj], job.config, job.accel, job.rate)
+        (safe,) = make_torque_safe(robot, [traj], job.options)
         traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
     return traj, seconds
-
-
-def verify_all(robot: Any, trajs: list, job: Job) -> list:
-    """Every trajectory checked against the robot's own limits and torques (verify.py), also at the sample times."""
-    from ptp_tui.verify import verify_plans
-
-    return verify_plans(robot, trajs, job.config, job.accel, job.rate)
 
 
 _robots: dict[Path, Any] = {}

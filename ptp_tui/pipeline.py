@@ -101,15 +101,25 @@ def plan_file(
     trajs = [step(plan_robot(robot, positions, m, o.config, o.accel, o.blend, zone)) for m in o.methods]
     safe: list[TorqueSafePlan | None] = [None] * len(trajs)
     if o.torque_safe:
-        from ptp_tui.torque_safe import torque_safe_plans
-
-        safe = step(torque_safe_plans(robot, trajs, o.config, o.accel, o.rate))
+        safe = step(make_torque_safe(robot, trajs, o))
         trajs = [s.trajectory for s in safe]
     if before_verify is not None:
         before_verify(trajs)
     reports: list[VerifyReport | None] = [None] * len(trajs)
     if o.verify:
-        from ptp_tui.verify import verify_plans
-
-        reports = step(verify_plans(robot, trajs, o.config, o.accel, o.rate))
+        reports = step(verify_runs(robot, trajs, o))
     return PlannedRuns(tuple(PlannedRun(t, r, s) for t, r, s in zip(trajs, reports, safe)))
+
+
+def make_torque_safe(robot: Robot, trajs: Sequence[Motion], options: PlanOptions) -> list[TorqueSafePlan]:
+    """Every trajectory slowed where it would exceed rated torque, checked at the options' rate."""
+    from ptp_tui.torque_safe import torque_safe_plans
+
+    return torque_safe_plans(robot, list(trajs), options.config, options.accel, options.rate)
+
+
+def verify_runs(robot: Robot, trajs: Sequence[Motion], options: PlanOptions) -> list[VerifyReport]:
+    """Every trajectory checked against the robot's limits and torques, also at the options' sample times."""
+    from ptp_tui.verify import verify_plans
+
+    return verify_plans(robot, list(trajs), options.config, options.accel, options.rate)

@@ -1,7 +1,7 @@
 """A TUI session without any UI: the trajectories on screen and what-if re-planning of them.
 
 Physics stays in the library: a what-if change builds a robot with the new torque
-margin or acceleration time and calls `api.plan_robot` again; widgets only display
+margin or acceleration time and calls `pipeline.plan_file` again; widgets only display
 what a `Run` holds.
 """
 
@@ -15,9 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from ptp_tui.api import METHODS, plan_robot
+from ptp_tui.api import METHODS
 from ptp_tui.continuous import ContinuousTrajectory, Zone, parse_zone
 from ptp_tui.errors import PtpError
+from ptp_tui.options import PlanOptions
+from ptp_tui.pipeline import plan_file
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
 from ptp_tui.robot_path import package_data
@@ -196,13 +198,10 @@ class Session:
         zone = parse_zone(tolerance) if blend == "zone" and tolerance is not None else None
         if method == "continuous" and blend == "zone" and zone is None:
             raise PtpError("zone blending needs a tolerance: rad (0.01), rad per joint (0.01,0.02,...) or 10%")
-        continuous = method == "continuous"
-        traj = plan_robot(robot, positions, method, config, accel, *((blend, zone) if continuous else ()))
-        if torque_safe and robot.has_dynamics:
-            from ptp_tui.torque_safe import torque_safe_plans
-
-            traj = torque_safe_plans(robot, [traj], config, accel)[0].trajectory
-        return Run(source, traj, robot, config, accel, blend, zone, tolerance, torque_safe and robot.has_dynamics)
+        safe = torque_safe and robot.has_dynamics
+        options = PlanOptions((method,), config, accel, blend, zone, torque_safe=safe, verify=False)
+        traj = plan_file(robot, positions, options).runs[0].trajectory
+        return Run(source, traj, robot, config, accel, blend, zone, tolerance, safe)
 
     def add_results(self, folder: str | Path) -> list[Run]:
         """Read every trajectory written under `folder` and add the runs."""
