@@ -175,7 +175,7 @@ def errors(stderr: str) -> list[str]:
 def test_a_second_submission_is_refused_by_the_lock(tmp_path):
     proc = started(tmp_path)
     try:
-        before = {p.name for p in (tmp_path / "out").iterdir()}
+        before = {p.name for p in (tmp_path / "out").iterdir() if not p.name.endswith(".tmp")}  # whole files only
         second = cron(*DASK, cwd=tmp_path)
         assert proc.poll() is None  # the first run was still going when the second was refused
     finally:
