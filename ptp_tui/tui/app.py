@@ -23,7 +23,9 @@ from ptp_tui.tui.plot import TrajectoryPlot, quantities
 from ptp_tui.tui.screens import HelpScreen, PathPrompt
 from ptp_tui.tui.offload import offload
 from ptp_tui.tui.session import Run, Session, replan
-from ptp_tui.tui.tables import CompareTable, JointsTable, RunsTable, SegmentsTable, short_source, verdict
+from ptp_tui.tui.tables import (
+    CompareTable, JointsTable, PagedTable, RunsTable, SegmentsTable, short_source, verdict,
+)
 from ptp_tui.tui.whatif import WhatIfPanel
 
 VIEWS = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
@@ -143,7 +145,7 @@ class PtpApp(App[None]):
             self.notify(run, title="could not plan", severity="error", timeout=10)
         else:
             self.session.runs.append(run)
-            self.query_one(RunsTable).show(self.session.runs, self.current)
+            self.query_one(RunsTable).grow(self.session.runs)
         self.start_pending()
 
     @work(exclusive=True, group="verify")
@@ -154,8 +156,10 @@ class PtpApp(App[None]):
         except PtpError as exc:
             checked = (None, str(exc))
         run.keep_check(checked)
-        if run is self.run_now:
-            self.show_segment()
+        if run is self.run_now:  # only what shows the verdict: the context line and the joints' torque use
+            self.show_context()
+            for table in filter(shown, self.query(JointsTable)):
+                table.show(run, self.segment)
 
     @work(exclusive=True, group="replan")
     async def replan_run(self, index: int, run: Run, changes: dict) -> None:
@@ -222,7 +226,7 @@ class PtpApp(App[None]):
         run = self.run_now
         k = self.segment
         self.show_context()
-        self.query_one(SegmentsTable).move_to(k)
+        self.query_one(SegmentsTable).go(k)
         for table in filter(shown, self.query(JointsTable)):  # a hidden view is drawn when it is shown
             table.show(run, k)
         for plot in filter(shown, self.query(TrajectoryPlot)):
@@ -259,16 +263,23 @@ class PtpApp(App[None]):
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
         row = event.cursor_row
         if event.data_table.id == "runs":
-            if self.query_one(RunsTable).run_at(row) != self.current:
-                self.current = self.query_one(RunsTable).run_at(row)
+            if self.query_one(RunsTable).index_at(row) != self.current:
+                self.current = self.query_one(RunsTable).index_at(row)
                 self.show_run()
-        elif event.data_table.id in ("segments", "compare") and row != self.segment:
+        elif event.data_table.id == "segments":
+            if self.query_one(SegmentsTable).index_at(row) != self.segment:
+                self.segment = self.query_one(SegmentsTable).index_at(row)
+                self.show_segment()
+        elif event.data_table.id == "compare" and row != self.segment:
             if row < self.run_now.n_segments:  # the comparison's last row is the total
                 self.segment = row
                 self.show_segment()
 
-    def on_runs_table_turn(self, event: RunsTable.Turn) -> None:
-        self.action_run(event.step)
+    def on_paged_table_turn(self, event: PagedTable.Turn) -> None:
+        if event.table.id == "runs":
+            self.action_run(event.step)
+        else:
+            self.action_segment(event.step)
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         if event.data_table.id == "runs":
@@ -314,7 +325,7 @@ class PtpApp(App[None]):
         if len(self.session.runs) == 1:
             self.notify("one trajectory is open; o opens more")
         self.current = (self.current + step) % len(self.session.runs)
-        self.query_one(RunsTable).show(self.session.runs, self.current)
+        self.query_one(RunsTable).go(self.session.runs, self.current)
         self.show_run()
 
     def action_quantity(self, quantity: str) -> None:

@@ -8,6 +8,9 @@ how it passes each waypoint (velocity, acceleration, deviation) instead.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable
+
+import numpy as np
 
 from rich.text import Text
 from textual.message import Message
@@ -94,44 +97,80 @@ class Table(DataTable):
             self.move_cursor(row=row, animate=False)
 
 
-class RunsTable(Table):
-    """Every trajectory on screen, a page of PAGE rows at a time: source, method, segments, total time, robot;
-    "was" marks a what-if change. Moving past a page's edge turns the page."""
+class PagedTable(Table):
+    """A table showing PAGE rows of a longer list at a time; moving past a page's edge asks for the next page.
 
-    PAGE = 200  # rows on one page: a DataTable slows with its row count, 20,000 runs would cost every key
+    A DataTable's cost grows with its row count, so thousands of rows would slow every change of it.
+    """
+
+    PAGE = 200
 
     class Turn(Message):
-        """The cursor tried to leave the page by `step` rows."""
+        """The cursor of `table` tried to leave the page by `step` rows."""
 
-        def __init__(self, step: int) -> None:
+        def __init__(self, table: PagedTable, step: int) -> None:
             super().__init__()
-            self.step = step
+            self.table, self.step = table, step
 
-    def __init__(self) -> None:
-        super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
-        self.first = 0  # index of the run on the page's first row
+        @property
+        def control(self) -> PagedTable:
+            return self.table
+
+    def __init__(self, *columns: str, id: str) -> None:
+        super().__init__(*columns, id=id)
+        self.first = 0  # index of the item on the page's first row
         self.total = 0
 
-    def show(self, runs: list[Run], current: int) -> None:
-        """Show the page that holds run `current`, the cursor on it."""
-        self.first, self.total = current - current % self.PAGE, len(runs)
-        page = runs[self.first:self.first + self.PAGE]
-        self.fill([_run_row(self.first + i, r) for i, r in enumerate(page)], current - self.first)
+    def page(self, total: int, current: int, rows: Callable[[int, int], list[list]]) -> None:
+        """Show the page that holds item `current` of `total`, the cursor on it; `rows(start, stop)` formats items."""
+        self.first, self.total = current - current % self.PAGE, total
+        self.fill(rows(self.first, min(self.first + self.PAGE, total)), current - self.first)
 
-    def run_at(self, row: int) -> int:
+    def on_page(self, index: int, total: int) -> bool:
+        """Whether item `index` of `total` is on the page shown (then a cursor move is enough)."""
+        return self.total == total and self.first <= index < self.first + self.row_count
+
+    def index_at(self, row: int) -> int:
         return self.first + row
 
     def action_cursor_down(self) -> None:
         if self.cursor_row == self.row_count - 1 and self.first + self.row_count < self.total:
-            self.post_message(self.Turn(1))
+            self.post_message(self.Turn(self, 1))
         else:
             super().action_cursor_down()
 
     def action_cursor_up(self) -> None:
         if self.cursor_row == 0 and self.first > 0:
-            self.post_message(self.Turn(-1))
+            self.post_message(self.Turn(self, -1))
         else:
             super().action_cursor_up()
+
+
+class RunsTable(PagedTable):
+    """Every trajectory on screen, a page of PAGE rows at a time: source, method, segments, total time, robot;
+    "was" marks a what-if change."""
+
+    PAGE = 200  # 20,000 runs in one table would cost every key
+
+    def __init__(self) -> None:
+        super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
+
+    def show(self, runs: list[Run], current: int) -> None:
+        """Show the page that holds run `current`, the cursor on it."""
+        self.page(len(runs), current, lambda a, b: [_run_row(i, runs[i]) for i in range(a, b)])
+
+    def go(self, runs: list[Run], current: int) -> None:
+        """Put the cursor on run `current`, turning the page only when it lies on another one."""
+        if self.on_page(current, len(runs)):
+            self.move_to(current - self.first)
+        else:
+            self.show(runs, current)
+
+    def grow(self, runs: list[Run]) -> None:
+        """Take in the runs added at the end of `runs`: only those that land on the page shown are drawn."""
+        for i in range(self.total, min(len(runs), self.first + self.PAGE)):
+            self.add_row(*_run_row(i, runs[i]))
+        self.total = len(runs)
 
 
 def _run_row(i: int, run: Run) -> list:
@@ -141,9 +180,12 @@ def _run_row(i: int, run: Run) -> list:
     return [i + 1, short_source(run.source), method, run.n_segments, number(run.total_time), robot, changed]
 
 
-class SegmentsTable(Table):
-    """One row per segment: timing and either the max-displacement joint, operational scale factors and
-    limiting joints (point-to-point), or the fastest joint and largest deviation where it ends (continuous)."""
+class SegmentsTable(PagedTable):
+    """One row per segment, a page at a time: timing and either the max-displacement joint, operational scale
+    factors and limiting joints (point-to-point), or the fastest joint and largest deviation where it ends
+    (continuous)."""
+
+    PAGE = 50  # Textual fills 500 rows in ~150 ms: a page keeps a change of trajectory or page cheap
 
     POINT_TO_POINT = (
         "seg", "start s", "time s", "max", "disp rad", "VSF_o", "ASF_o", "JSF_o", "limited by",
@@ -153,11 +195,25 @@ class SegmentsTable(Table):
 
     def __init__(self) -> None:
         super().__init__(*self.POINT_TO_POINT, id="segments")
+        self.run: Run | None = None
 
     def show(self, run: Run, current: int) -> None:
+        """Show the page of `run`'s segments that holds segment `current`, the cursor on it."""
+        self.run = run
         self.set_columns(self.CONTINUOUS if run.continuous else self.POINT_TO_POINT)
         row = _continuous_segment if run.continuous else _segment
-        self.fill([row(s) for s in segment_summary(run.trajectory)], current)
+
+        def rows(start: int, stop: int) -> list[list]:
+            return [row(s) for s in segment_summary(run.trajectory, np.arange(start, stop))]
+
+        self.page(run.n_segments, current, rows)
+
+    def go(self, segment: int) -> None:
+        """Put the cursor on `segment` of the run shown, turning the page only when it lies on another one."""
+        if self.run is not None and not self.on_page(segment, self.run.n_segments):
+            self.show(self.run, segment)
+        else:
+            self.move_to(segment - self.first)
 
 
 def _segment(s: dict) -> list:
