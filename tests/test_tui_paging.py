@@ -61,3 +61,35 @@ def test_a_method_planned_later_adds_one_row_and_keeps_the_segments_page(monkeyp
         assert app.current == 0 and app.segment == 4 and table.first == 3 and table.cursor_row == 1
 
     drive(session, steps)
+
+
+def test_a_written_run_that_cannot_be_read_is_told_and_the_app_keeps_running(tmp_path):
+    import polars as pl
+    from typer.testing import CliRunner
+
+    from ptp_tui.cli import app as cli
+    from ptp_tui.jobs import part_name
+    from ptp_tui.results import runs_frame, write_atomic
+    from test_tui_keys import notes
+
+    args = ["plan", str(TABLE6), "-r", "paper6", "--rate", "0", "--no-verify", "--out", str(tmp_path)]
+    result = CliRunner().invoke(cli, args + ["-m", "proposed", "-m", "reference"])
+    assert result.exit_code == 0, result.output
+    frame = pl.read_parquet(tmp_path / "segments.parquet")  # into a batch's layout, whose parts are read lazily
+    source = frame["source"][0]
+    batch = tmp_path / "batch"
+    batch.mkdir()
+    frame.drop("motion_q0").write_parquet(batch / f"segments-{part_name(source)}.parquet")
+    rows = [{"source": source, "method": m, "status": "ok", "n_segments": 8, "total_time": 1.0, "robot": "paper6",
+             "config": "C"} for m in ("proposed", "reference")]
+    write_atomic(runs_frame(rows), batch / "runs.parquet")
+    session = Session()
+    session.add_results(batch)
+
+    async def steps(app, pilot):
+        await pilot.press("right_square_bracket", "down", "3", "1")
+        await pilot.pause()
+        assert any("motion_q0" in n for n in notes(app))
+        assert app.is_running
+
+    drive(session, steps)

@@ -204,10 +204,7 @@ class PtpApp(App[None]):
     def show_run(self) -> None:
         """Refresh the views of the chosen run (its segments, what-if form, comparison)."""
         run = self.run_now
-        try:
-            run.trajectory  # written results are read now, when first shown
-        except PtpError as exc:
-            self.notify(str(exc), title="could not read", severity="error", timeout=10)
+        if not self.readable(run, tell=True):
             return
         self.segment = min(self.segment, run.n_segments - 1)
         self.sub_title = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else ""
@@ -221,9 +218,21 @@ class PtpApp(App[None]):
             self.verify_run(run)
         self.show_segment()
 
+    def readable(self, run: Run, tell: bool = False) -> bool:
+        """Whether `run`'s trajectory can be read (written results are read when first shown); `tell` says why not."""
+        try:
+            run.trajectory
+        except PtpError as exc:
+            if tell:
+                self.notify(str(exc), title="could not read", severity="error", timeout=10)
+            return False
+        return True
+
     def show_segment(self) -> None:
         """Refresh what depends on the chosen segment: context line, joints, plot, comparison."""
         run = self.run_now
+        if not self.readable(run):
+            return
         k = self.segment
         self.show_context()
         self.query_one(SegmentsTable).go(k)
@@ -238,6 +247,8 @@ class PtpApp(App[None]):
         """The context line: the run, its verdict, the chosen segment, then its source and what is running
         (it wraps onto a second line on a narrow terminal rather than lose the failing segment)."""
         run = self.run_now
+        if not self.readable(run):
+            return
         k = self.segment
         busy = [(f" · {doing}", "italic yellow") for doing in self.busy.values() if doing]
         self.query_one("#context", Static).update(

@@ -60,15 +60,21 @@ def batch_folder(n: int) -> Path:
     """A batch output folder of `n` inputs (3 random paper6 waypoints each, both methods), as `ptp batch` lays
     it out; written once (a real `ptp batch` of 10,000 files takes minutes on this machine)."""
     from ptp_tui.api import plan_robot
+    from ptp_tui.errors import PtpError
     from ptp_tui.jobs import part_name
-    from ptp_tui.results import run_parameters, runs_frame, segments_frame, write_atomic
+    from ptp_tui.results import run_parameters, runs_frame, segments_frame, trajectory_from_segments, write_atomic
     from ptp_tui.robot import load_robot
+
+    import polars as pl
 
     out = CACHE / f"batch_{n}"
     if (out / "runs.parquet").exists():
-        return out
-    import polars as pl
-
+        try:  # written by an older layout: write it again
+            part = pl.read_parquet(next(out.glob("segments-*.parquet")))
+            trajectory_from_segments(part.filter(pl.col("method") == "proposed"))
+            return out
+        except PtpError:
+            pass
     out.mkdir(parents=True, exist_ok=True)
     bot = load_robot("paper6")
     run = run_parameters(bot, "C", "paper")
