@@ -93,15 +93,17 @@ def test_random_waypoints_pass_verification_and_are_never_slower(robots, name, b
 
 @settings(max_examples=max(6, EXAMPLES // 4))
 @given(data=st.data())
-def test_a_larger_zone_is_never_slower(robots, data):
+def test_a_zone_is_never_slower_than_passing_through(robots, data):
+    """Zone blending continues the through search with the passing positions free, so it never takes longer
+    than passing every waypoint exactly (a larger tolerance usually, not always, gains more: see the README)."""
     robot = robots[data.draw(st.sampled_from(["paper6", "ur5e"]))]
     waypoints = data.draw(waypoint_sets(robot, 8))
     limits = segment_limits(robot, waypoints, config_of(robot))
-    fractions = sorted(data.draw(st.lists(st.floats(0.0, 0.5), min_size=2, max_size=4)))
+    fractions = data.draw(st.lists(st.floats(0.0, 0.5), min_size=1, max_size=3))
     zones = [Zone(fraction=f) for f in fractions] + [Zone(radians=(r,)) for r in (0.0, 0.01, 0.05, 0.3)]
-    times = [plan_continuous(waypoints, limits, robot.joint_names, robot.position_limits, "zone", z).total_time for z in zones]
-    assert all(b <= a for a, b in zip(times[: len(fractions)], times[1 : len(fractions)]))
-    assert all(b <= a for a, b in zip(times[len(fractions) :], times[len(fractions) + 1 :]))
+    args = (waypoints, limits, robot.joint_names, robot.position_limits)
+    through = plan_continuous(*args, "through").total_time
+    assert all(plan_continuous(*args, "zone", z).total_time <= through for z in zones)
 
 
 def log_uniform(low: float, high: float) -> st.SearchStrategy[float]:
