@@ -2,7 +2,6 @@
 part-way, two runs at once, and --workers 2 against --workers 1."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -14,6 +13,7 @@ import polars as pl
 import pytest
 from typer.testing import CliRunner
 
+from terminal import on_a_pty
 from ptp_tui.cli import app
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -233,27 +233,9 @@ def test_bundled_table6_job_as_a_subprocess(tmp_path):
 
 def test_progress_bar_only_on_a_terminal(tmp_path):
     """Under a pseudo-terminal the log lines are drawn by rich with a progress bar; the dataset is the same."""
-    import pty
-
     write_inputs(tmp_path / "inputs", 3)
     job = write_job(tmp_path, verify=False)
-    leader, follower = pty.openpty()
-    env = {**os.environ, "COLUMNS": "120"}
-    proc = subprocess.Popen([sys.executable, "-m", "ptp_tui", "batch", str(job)], cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=follower, env=env, text=True)
-    os.close(follower)
-    chunks = []
-    while True:
-        try:
-            data = os.read(leader, 65536)
-        except OSError:
-            break
-        if not data:
-            break
-        chunks.append(data)
-    proc.wait(timeout=120)
-    os.close(leader)
-    drawn = b"".join(chunks).decode(errors="replace")
-    assert proc.returncode == 0
+    code, drawn = on_a_pty("batch", job, cwd=tmp_path)
+    assert code == 0
     assert "3/3" in drawn and "0 failed" in drawn and "inputs/wp_002.csv" in drawn
     assert statuses(tmp_path / "out") == {f"inputs/wp_00{k}.csv": "ok" for k in range(3)}

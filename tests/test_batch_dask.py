@@ -2,10 +2,8 @@
 mid-run loses nothing, and a submitting process killed by SIGKILL leaves no process behind and resumes."""
 
 import os
-import pty
 import signal
 import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
@@ -14,6 +12,7 @@ import polars as pl
 import pytest
 
 from cron import CRON_ENV, cron, cron_args, write_inputs
+from terminal import on_a_pty
 from ptp_tui.jobs import direct_job, prepare, run_batch
 from test_batch_signals import group, start, wait_gone
 
@@ -189,22 +188,6 @@ def test_a_second_submission_is_refused_by_the_lock(tmp_path):
 
 def test_progress_shows_on_a_terminal(tmp_path):
     write_inputs(tmp_path / "in", [f"w{i:03d}.csv" for i in range(6)], rows=(4, 9))
-    leader, follower = pty.openpty()
-    env = {**os.environ, "COLUMNS": "120"}
-    proc = subprocess.Popen([sys.executable, "-m", "ptp_tui", *DASK], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=follower, env=env, text=True)
-    os.close(follower)
-    drawn = []
-    while True:
-        try:
-            data = os.read(leader, 65536)
-        except OSError:
-            break
-        if not data:
-            break
-        drawn.append(data)
-    proc.wait(timeout=120)
-    os.close(leader)
-    text = b"".join(drawn).decode(errors="replace")
-    assert proc.returncode == 0, text
+    code, text = on_a_pty(*DASK, cwd=tmp_path)
+    assert code == 0, text
     assert "6/6" in text and "in/w005.csv" in text and "Traceback" not in text
