@@ -4,9 +4,6 @@ verification that finds every peak a per-sample search finds."""
 
 import json
 import os
-import pty
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +14,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import ROOT
+from terminal import on_a_pty
 from ptp_tui.api import plan_robot, segment_summary, trajectory_summary
 from ptp_tui.cli import app
 from ptp_tui.errors import PtpError
@@ -237,22 +235,9 @@ def test_a_pipe_gets_no_progress_output(tmp_path):
 
 def test_a_terminal_sees_the_progress_bar(tmp_path):
     random_csv(tmp_path / "wp.csv", 2000)
-    master, slave = pty.openpty()
-    proc = subprocess.Popen([sys.executable, "-m", "ptp_tui", "plan", str(tmp_path / "wp.csv"), "-r", "paper6", "--rate", "0"],
-                            stdout=subprocess.DEVNULL, stderr=slave, env={**os.environ, "TERM": "xterm"})
-    os.close(slave)
-    seen = b""
-    while True:  # read as it comes, or the bar fills the terminal's buffer and the command waits
-        try:
-            chunk = os.read(master, 65536)
-        except OSError:  # the other end closed
-            break
-        if not chunk:
-            break
-        seen += chunk
-    os.close(master)
-    assert proc.wait(timeout=180) == 0
-    assert b"planning wp.csv" in seen
+    code, drawn = on_a_pty("plan", tmp_path / "wp.csv", "-r", "paper6", "--rate", "0", cwd=tmp_path)
+    assert code == 0
+    assert "planning wp.csv" in drawn
 
 
 # ---- verification: every peak of a per-sample search -------------------------------------------------
