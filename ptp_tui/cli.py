@@ -491,7 +491,11 @@ def batch(
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")] = False,
 ) -> None:
     """Plan many waypoint files into one parquet dataset; exit 0 all ok, 1 some failed, 2 nothing run."""
-    from ptp_tui.jobs import Stopped, prepare, run_batch, stamp, summary_json, summary_text
+    from ptp_tui.batch.job import prepare
+    from ptp_tui.batch.local import run_batch
+    from ptp_tui.batch.outcome import stamp
+    from ptp_tui.batch.report import summary_json, summary_text
+    from ptp_tui.batch.workers import Stopped
 
     if workers < 1:
         fail(f"--workers must be at least 1 (got {workers})", 2)
@@ -534,7 +538,7 @@ def batch_job(
 ) -> Any:
     """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags
     (`configured`: the options set by the config file, which a job file overrides)."""
-    from ptp_tui.jobs import direct_job, read_job
+    from ptp_tui.batch.job import direct_job, read_job
 
     jobs = [t for t in targets if t.endswith(".toml")]
     if jobs and len(targets) > 1:
@@ -566,7 +570,7 @@ def option_name(flag: str) -> str:
 @contextlib.contextmanager
 def batch_progress(total: int) -> Iterator[Callable[[Any], None]]:
     """Report each finished input as a log line on stderr, under a progress bar when stderr is a terminal."""
-    from ptp_tui.jobs import log_line
+    from ptp_tui.batch.report import log_line
 
     if not sys.stderr.isatty():
         yield lambda outcome: print(log_line(outcome), file=sys.stderr, flush=True)

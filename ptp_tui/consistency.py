@@ -111,7 +111,7 @@ def read_verify(path: Path) -> pl.DataFrame:
 def check_runs(out_dir: Path) -> None:
     """runs.parquet (a batch folder) against the parts: every input it lists as done has its parts there,
     planned from the content hash it records; and no samples or verify part lacks its segments part."""
-    from ptp_tui.jobs import HASH_KEY, part_name, table_paths
+    from ptp_tui.dataset import HASH_KEY, part_name, table_paths
 
     for orphan in [*out_dir.glob("samples-*.parquet"), *out_dir.glob("verify-*.parquet")]:
         segments = out_dir / f"segments-{orphan.stem.split('-', 1)[1]}.parquet"

@@ -418,7 +418,7 @@ def write_rechecks(results: list, out_dir: Path) -> None:
         write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
 
 
-# Batch runs (`ptp batch`, jobs.py): one row per input and method of a job's latest run.
+# Batch runs (`ptp batch`, batch/): one row per input and method of a job's latest run.
 RUNS_SCHEMA = {
     "source": pl.String, "method": pl.String, "status": pl.String, "error": pl.String, "verified": pl.Boolean,
     "content_hash": pl.String, "n_segments": pl.Int32, "total_time": pl.Float64,

@@ -1,4 +1,4 @@
-"""Batch inputs planned together (jobs.plan_together, planner.plan_many): the dataset is what planning each
+"""Batch inputs planned together (batch.work.plan_together, planner.plan_many): the dataset is what planning each
 input alone writes, and an input that fails fails alone, with its own message."""
 
 from pathlib import Path
@@ -9,7 +9,9 @@ import pytest
 
 from ptp_tui.api import plan_robot
 from ptp_tui.errors import PtpError
-from ptp_tui.jobs import CHUNK, direct_job, plan_together, prepare, run_batch
+from ptp_tui.batch.job import direct_job, prepare
+from ptp_tui.batch.local import run_batch
+from ptp_tui.batch.work import CHUNK, plan_together
 from ptp_tui.results import segments_frame
 from ptp_tui.robot import load_robot
 from ptp_tui.waypoints import read_waypoints

@@ -13,7 +13,8 @@ import pytest
 
 from cron import CRON_ENV, cron, cron_args, write_inputs
 from terminal import on_a_pty
-from ptp_tui.jobs import direct_job, prepare, run_batch
+from ptp_tui.batch.job import direct_job, prepare
+from ptp_tui.batch.local import run_batch
 from test_batch_signals import group, start, wait_gone
 
 distributed = pytest.importorskip("distributed")

@@ -11,7 +11,8 @@ import pytest
 
 from cron import cron, digests, one_error_line, write_inputs
 from ptp_tui.errors import WriteError
-from ptp_tui.jobs import direct_job, prepare, run_batch
+from ptp_tui.batch.job import direct_job, prepare
+from ptp_tui.batch.local import run_batch
 
 BATCH = ("-r", "paper6", "-c", "C", "-m", "proposed", "-m", "reference", "--rate", "20", "--out", "out")
 
@@ -204,14 +205,14 @@ def test_a_method_that_fails_leaves_the_methods_that_passed(tmp_path, monkeypatc
         return original(robot, positions, method, *args, **kwargs)
 
     monkeypatch.setattr(api, "plan_robot", no_reference)
-    monkeypatch.setattr("ptp_tui.jobs.plan_together", lambda batch, items: {})
+    monkeypatch.setattr("ptp_tui.batch.work.plan_together", lambda batch, items: {})
     job = direct_job([str(tmp_path / "a1.csv")], "paper6", tmp_path / "out", "C", ["proposed", "reference"], "paper",
                      0.0, False, True)
     result = run_batch(prepare(job))
     (outcome,) = result.outcomes
     assert outcome.status == "error" and [r["status"] for r in outcome.rows] == ["ok", "error"]
     assert set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["method"]) == {"proposed"}
-    from ptp_tui.jobs import summary_json
+    from ptp_tui.batch.report import summary_json
 
     assert [(m["passed"], m["failed"]) for m in summary_json(result)["by_method"]] == [(1, 0), (0, 1)]
     assert run_batch(prepare(job)).outcomes[0].rows[1]["status"] == "error"  # planned again, not skipped

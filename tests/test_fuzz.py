@@ -262,7 +262,7 @@ JOB = ROOT / "jobs" / "paper6_table6.toml"
 
 @given(st.one_of(mutated(JOB.read_text()), toml_value_swapped(JOB.read_text())))
 def test_mutated_job_files(text):
-    from ptp_tui.jobs import read_job
+    from ptp_tui.batch.job import read_job
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "job.toml"

@@ -1,4 +1,4 @@
-"""Batch jobs (jobs.py) in-process: job files, inputs, content hashes, resume, locking, and the written dataset
+"""Batch jobs (batch/) in-process: job files, inputs, content hashes, resume, locking, and the written dataset
 read back with polars against the library's own trajectories."""
 
 import fcntl
@@ -11,9 +11,9 @@ import pytest
 
 from ptp_tui.api import plan_robot
 from ptp_tui.errors import PtpError
-from ptp_tui.jobs import (
-    JOB_KEYS, direct_job, expand_inputs, locked, part_name, prepare, read_job, run_batch,
-)
+from ptp_tui.batch.job import JOB_KEYS, direct_job, expand_inputs, prepare, read_job
+from ptp_tui.batch.local import locked, run_batch
+from ptp_tui.dataset import part_name
 from ptp_tui.results import RUNS_SCHEMA, SAMPLE_SCHEMA, samples_frame, trajectory_from_segments
 from ptp_tui.robot import load_robot
 from ptp_tui.waypoints import read_waypoints

@@ -24,19 +24,16 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
                "robot_init")),
     ("verify", ("verify", "torque_safe", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "recheck", "consistency")),
-    ("batch/export", ("jobs", "batch", "dask_run", "export")),
+    ("batch/export", ("batch", "export")),
     ("cli/tui", ("cli", "__main__", "robot_cli", "export_commands", "tui")),
 )
 
-# Upward edges of today's code, in files still to be reshaped (issue 14 items 4, 5, 7).
-KNOWN_UPWARD = {
-    ("consistency", "jobs"),  # the output folder's layout: moves into dataset.py (item 5)
-}
+# Upward edges of today's code, in files still to be reshaped (issue 14 item 7).
+KNOWN_UPWARD: set[tuple[str, str]] = set()
 # Import circles of today's code (each as its set of modules), same reason.
 KNOWN_CIRCLES = {
     frozenset({"cli", "robot_cli", "export_commands"}),  # the command modules take `guarded` from cli
     frozenset({"robot", "robot_folder", "urdf"}),  # robot.load_robot forwards until jobs.py, tui/session.py switch
-    frozenset({"jobs", "dask_run"}),  # the executors take the job's types from jobs.py: batch/ (item 4)
 }
 
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ptp_tui.errors import PtpError
-from ptp_tui.jobs import check_job
+from ptp_tui.batch.job import check_job
 from ptp_tui.motion import Motion
 from ptp_tui.options import PlanOptions, check_options
 from ptp_tui.pipeline import plan_file, plan_robot

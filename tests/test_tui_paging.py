@@ -68,7 +68,7 @@ def test_a_written_run_that_cannot_be_read_is_told_and_the_app_keeps_running(tmp
     from typer.testing import CliRunner
 
     from ptp_tui.cli import app as cli
-    from ptp_tui.jobs import part_name
+    from ptp_tui.dataset import part_name
     from ptp_tui.results import runs_frame, write_atomic
     from test_tui_keys import notes
 

@@ -92,7 +92,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     others it lists whose part is missing."""
     import polars as pl
 
-    from ptp_tui.jobs import part_name
+    from ptp_tui.dataset import part_name
     from ptp_tui.results import RUN_COLUMNS
 
     try:

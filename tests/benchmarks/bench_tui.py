@@ -61,7 +61,7 @@ def batch_folder(n: int) -> Path:
     it out; written once (a real `ptp batch` of 10,000 files takes minutes on this machine)."""
     from ptp_tui.api import plan_robot
     from ptp_tui.errors import PtpError
-    from ptp_tui.jobs import part_name
+    from ptp_tui.dataset import part_name
     from ptp_tui.results import run_parameters, runs_frame, segments_frame, trajectory_from_segments, write_atomic
     from ptp_tui.robot import load_robot
 

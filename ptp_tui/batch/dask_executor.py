@@ -14,10 +14,12 @@ import os
 from collections.abc import Callable
 from dataclasses import replace
 
+from ptp_tui.batch.job import Batch
+from ptp_tui.batch.outcome import Outcome
+from ptp_tui.batch.resume import split_skipped
+from ptp_tui.batch.work import chunks, run_chunk
+from ptp_tui.batch.workers import die_with_parent, ignore_stop_signals, stop_signals_ignored
 from ptp_tui.errors import PtpError
-from ptp_tui.jobs import (
-    Batch, Outcome, chunks, die_with_parent, ignore_stop_signals, run_chunk, split_skipped, stop_signals_ignored,
-)
 
 
 def run_dask(

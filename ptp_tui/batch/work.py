@@ -1,0 +1,214 @@
+"""The work of a batch on a chunk of inputs: planned together, then each verified and written on its own.
+
+This is what a worker process (local or on Dask) runs; every input's parts are written atomically.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+from ptp_tui.batch.job import Batch, Input
+from ptp_tui.batch.outcome import Outcome
+from ptp_tui.batch.resume import content_key, skipped
+from ptp_tui.batch.workers import _stop, holds_lock
+from ptp_tui.dataset import HASH_KEY, RUNS_KEY, SIZES_KEY, TABLES, table_paths
+from ptp_tui.errors import PtpError, WriteError
+
+CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified and written one by one
+
+
+def chunks(items: tuple[Input, ...] | list[Input], fail_fast: bool) -> Iterator[list[Input]]:
+    """The inputs CHUNK at a time (one at a time with --fail-fast, which stops at the first failure)."""
+    size = 1 if fail_fast else CHUNK
+    for start in range(0, len(items), size):
+        yield list(items[start : start + size])
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """An input read and planned together with others (`plan_together`): its waypoints, its point-to-point
+    trajectories by method, and each one's share of the planning time (s)."""
+
+    points: Any  # waypoints.Waypoints
+    trajectories: dict[str, Any]
+    seconds: dict[str, float]
+
+
+def plan_together(batch: Batch, items: list[Input]) -> dict[str, Prepared]:
+    """Read the inputs, compute each one's limits once, and plan every point-to-point method of all of them
+    in one planner.plan_many call. An input that fails here is left out: run_input plans it alone and
+    records its error (and if the batch call fails, every input is planned alone)."""
+    from ptp_tui.limits import segment_limits
+    from ptp_tui.planner import METHODS, plan_many
+    from ptp_tui.waypoints import read_waypoints
+
+    job = batch.job
+    robot = worker_robot(batch.robot_folder)
+    read, limits = {}, {}
+    for item in items:
+        try:
+            read[item.source] = read_waypoints(
+                item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
+            )
+            limits[item.source] = segment_limits(robot, read[item.source].positions, job.config, job.accel)
+        except Exception:  # any failure: run_input meets it again on its own and records it
+            read.pop(item.source, None)
+    ready = {source: Prepared(points, {}, {}) for source, points in read.items()}
+    sizes = {source: max(len(points.positions) - 1, 0) for source, points in read.items()}
+    for method in (m for m in job.methods if m in METHODS):
+        start = time.perf_counter()
+        try:
+            trajs = plan_many([p.positions for p in read.values()], list(limits.values()), robot.joint_names, method)
+        except PtpError:
+            return {}
+        share = (time.perf_counter() - start) / max(sum(sizes.values()), 1)
+        for source, traj in zip(read, trajs):
+            ready[source].trajectories[method] = traj
+            ready[source].seconds[method] = share * sizes[source]
+    return ready
+
+
+def run_chunk(batch: Batch, items: list[Input], force: bool) -> list[Outcome]:
+    """Run a few inputs: the unchanged ones are skipped, the others planned together and each verified and
+    written on its own."""
+    outcomes = {}
+    for item in items:
+        if not force and (outcome := skipped(batch, item)) is not None:
+            outcomes[item.source] = outcome
+    todo = [item for item in items if item.source not in outcomes]
+    ready = plan_together(batch, todo)
+    for item in todo:
+        if _stop and _stop[0].is_set():
+            break  # the batch was stopped: the rest of the chunk is planned by the next run
+        outcomes[item.source] = run_input(batch, item, True, ready.get(item.source))
+    return [outcomes[item.source] for item in items if item.source in outcomes]
+
+
+def run_input(batch: Batch, item: Input, force: bool, ready: Prepared | None = None) -> Outcome:
+    """Plan one input with every method (or take its `ready` plans) and write its parts, or skip it if its
+    parts are current."""
+    if not force and (outcome := skipped(batch, item)) is not None:
+        return outcome
+    start = time.perf_counter() - (sum(ready.seconds.values()) if ready else 0.0)
+    paths = table_paths(batch.job.output, item.part)
+    key = None
+    try:
+        key = content_key(batch.fingerprint, item.path.read_bytes())
+        rows = plan_and_write(batch, item, key, paths, ready)
+    except WriteError:
+        raise  # a full disk fails every input after it: the batch stops, earlier results intact
+    except Exception as exc:  # one bad input must not stop the batch: record it, keep its earlier parts, go on
+        message = error_message(exc, item.path)
+        rows = tuple(error_row(batch, item, m, message, key) for m in batch.job.methods)
+    failed = [r["error"] for r in rows if r["status"] == "error"]
+    status = "error" if failed else "ok"
+    return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start)
+
+
+def error_row(batch: Batch, item: Input, method: str, message: str, key: str | None) -> dict[str, Any]:
+    """The runs row of a method that failed on an input."""
+    return {**batch.run, "source": item.source, "method": method, "status": "error", "error": message, "content_hash": key}
+
+
+def error_message(exc: Exception, path: Path) -> str:
+    """The runs table's error text: a PtpError as it is, a file error with its file, anything else as internal."""
+    if isinstance(exc, PtpError):
+        return str(exc)
+    if isinstance(exc, OSError):
+        return f"{exc.filename or path}: {exc.strerror or exc}"
+    return f"internal error: {type(exc).__name__}: {exc}"
+
+
+def plan_and_write(
+    batch: Batch, item: Input, key: str, paths: dict[str, Path], ready: Prepared | None = None
+) -> tuple[dict[str, Any], ...]:
+    """Plan (and verify) every method on one input, write its parts together (segments renamed last),
+    and return its runs rows.
+
+    A method that cannot plan the input, or whose verification fails, is an error row, so a rerun plans
+    it again; the methods that planned are written all the same (verify.parquet says where one fails)."""
+    import polars as pl
+
+    from ptp_tui.pipeline import verify_runs
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
+    from ptp_tui.waypoints import read_waypoints
+
+    job = batch.job
+    robot = worker_robot(batch.robot_folder)
+    points = ready.points if ready else read_waypoints(
+        item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
+    )
+    planned: dict[str, Any] = {}
+    rows: dict[str, dict[str, Any]] = {}
+    failure: PtpError | None = None
+    for method in job.methods:
+        try:
+            traj, seconds = plan_method(batch, robot, points.positions, method, ready)
+        except PtpError as exc:  # this method cannot plan the input: the others are still written
+            failure = failure or exc
+            rows[method] = error_row(batch, item, method, str(exc), key)
+            continue
+        planned[method] = traj
+        rows[method] = {
+            **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
+            "n_segments": traj.n_segments, "total_time": traj.total_time,
+            "plan_seconds": seconds, "planned_at": datetime.now(timezone.utc),
+        }
+    if failure is not None and not planned:
+        raise failure
+    trajs = list(planned.values())
+    frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs])} if job.rate > 0 else {}
+    reports = verify_runs(robot, trajs, job.options) if job.verify else []
+    for method, report in zip(planned, reports):
+        rows[method]["verified"] = report.ok
+        if not report.ok:
+            from ptp_tui.verify_text import format_violation
+
+            worst = format_violation(report.violations()[0])
+            rows[method].update(status="error", error=f"{method}: verification failed: {worst}")
+    if reports:
+        frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
+    frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
+    ordered = tuple(rows[m] for m in job.methods)
+    stored = json.dumps(list(ordered), default=datetime.isoformat)
+    write_all_atomic(
+        {paths[t]: frames[t] for t in TABLES if t in frames}, {HASH_KEY: key, RUNS_KEY: stored}, SIZES_KEY, holds_lock
+    )
+    for table in set(TABLES) - set(frames):
+        paths[table].unlink(missing_ok=True)  # left by an earlier run with other parameters
+    return ordered
+
+
+def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:
+    """One method's trajectory of an input (taken from `ready` if planned together) and its planning time (s)."""
+    from ptp_tui.api import plan_robot
+    from ptp_tui.pipeline import make_torque_safe
+
+    job = batch.job
+    start = time.perf_counter()
+    if ready and method in ready.trajectories:
+        traj, seconds = ready.trajectories[method], ready.seconds[method]
+    else:
+        traj = plan_robot(robot, positions, method, job.config, job.accel, job.blend, job.options.zone)
+        seconds = time.perf_counter() - start
+    if job.torque_safe:
+        start = time.perf_counter()
+        (safe,) = make_torque_safe(robot, [traj], job.options)
+        traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
+    return traj, seconds
+_robots: dict[Path, Any] = {}
+
+
+def worker_robot(folder: Path) -> Any:
+    """The robot of a folder, loaded once per process (each worker loads its own)."""
+    if folder not in _robots:
+        from ptp_tui.robot import load_robot
+
+        _robots[folder] = load_robot(folder)
+    return _robots[folder]
