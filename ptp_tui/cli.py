@@ -12,17 +12,17 @@ import math
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, Any, Callable, Iterator, NoReturn, Sequence
+from typing import Annotated, Any, Callable, Iterator, Sequence
 
 import typer
 from typer.core import TyperGroup
 
 from ptp_tui import __version__
-from ptp_tui.errors import PtpError, WriteError
+from ptp_tui.cli_errors import error_line, fail, guarded, state
+from ptp_tui.errors import PtpError
+from ptp_tui.export_commands import export, plot
 from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES, METHOD_NAMES
 from ptp_tui.robot_cli import robot_app
-
-state = {"debug": False}
 
 
 class PtpGroup(TyperGroup):
@@ -81,40 +81,6 @@ app = typer.Typer(
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 app.add_typer(robot_app, name="robot")
-
-
-def no_color() -> bool:
-    """True when the NO_COLOR convention (no-color.org: set and not empty) asks for plain text."""
-    return os.environ.get("NO_COLOR", "") != ""
-
-
-def error_line(message: str) -> None:
-    """Print `error: message` to stderr, red on a terminal unless NO_COLOR is set (a progress bar cleared first)."""
-    from ptp_tui.progress import clear
-
-    clear()
-    typer.secho(f"error: {message}", fg=typer.colors.RED, err=True, color=False if no_color() else None)
-
-
-def fail(message: str, code: int = 1) -> NoReturn:
-    """Print one error line to stderr and exit with `code`."""
-    error_line(message)
-    raise typer.Exit(code)
-
-
-def guarded(code: int, action: Callable[[], Any]) -> Any:
-    """Run `action`; a PtpError becomes one red line and exit `code` (a traceback only with --debug)."""
-    try:
-        return action()
-    except (PtpError, OSError) as exc:
-        if state["debug"]:
-            raise
-        fail(str(exc) if isinstance(exc, PtpError) else os_message(exc), 1 if isinstance(exc, WriteError) else code)
-
-
-def os_message(exc: OSError) -> str:
-    """A file-system error (unreadable, name too long, disk full) as one line naming the file."""
-    return f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc.strerror or exc)
 
 
 def print_version(value: bool) -> None:
@@ -648,9 +614,7 @@ def tui(
     PtpApp(session).run()
 
 
-from ptp_tui.export_commands import export, plot  # noqa: E402  (its module imports this one's helpers lazily)
-
-app.command()(export)
+app.command()(export)  # the export commands live in their own module
 app.command()(plot)
 
 

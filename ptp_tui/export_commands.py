@@ -32,7 +32,7 @@ def export(
     robot: RobotOpt = None,
 ) -> None:
     """Export every written trajectory on a uniform time grid (the last sample exactly at the end)."""
-    from ptp_tui.cli import guarded
+    from ptp_tui.cli_errors import guarded
     from ptp_tui.export.files import plan_export, write_export
 
     plan = guarded(2, lambda: plan_export(out_dir, fmt, rate, degrees, out, robot))
@@ -61,7 +61,7 @@ def plot(
     robot: RobotOpt = None,
 ) -> None:
     """Plot one quantity of every written trajectory against time, limits dashed, waypoints marked (PNG and SVG)."""
-    from ptp_tui.cli import guarded
+    from ptp_tui.cli_errors import guarded
     from ptp_tui.export.plot_files import plan_plots, write_plots
 
     plan = guarded(2, lambda: plan_plots(out_dir, quantity, joint, inputs, method, out, robot))

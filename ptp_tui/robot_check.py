@@ -13,7 +13,7 @@ import numpy as np
 
 from ptp_tui.dynamics import gravity
 from ptp_tui.limits import describe, torque_unit, usable_torque
-from ptp_tui.robot import Joint, Robot
+from ptp_tui.robot_types import Joint, Robot
 from ptp_tui.urdf import read_urdf, urdf_joints
 
 SAMPLES = 4096  # random configurations inside the position limits, plus home

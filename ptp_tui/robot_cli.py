@@ -22,7 +22,7 @@ def init(
 ) -> None:
     """Write a drive sheet from a URDF: its movable joints in chain order, grippers locked, numbers marked
     [URDF] (read) or TO FILL (from the datasheet). Exit 2 if the URDF is refused or the files exist."""
-    from ptp_tui.cli import guarded
+    from ptp_tui.cli_errors import guarded
     from ptp_tui.robot_init import init_folder
 
     folder = guarded(2, lambda: init_folder(urdf, out))
@@ -36,7 +36,7 @@ def check(
 ) -> None:
     """Say what a robot's sheet still takes from the URDF and what in it is implausible (torques that cannot hold
     the arm against gravity, speeds beyond the gearbox or the URDF). Exit 0 plausible, 1 problems, 2 unloadable."""
-    from ptp_tui.cli import guarded
+    from ptp_tui.cli_errors import guarded
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.robot_check import check_robot
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import LIMIT_RANGE
-from ptp_tui.robot import Joint, LockedJoint, Payload, Robot, TabulatedLimits, inertia_problem
+from ptp_tui.robot_types import Joint, LockedJoint, Payload, Robot, TabulatedLimits, inertia_problem
 from ptp_tui.robot_path import SHEET, resolve
 
 ROBOT_KEYS = {

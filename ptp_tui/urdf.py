@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import LIMIT_RANGE
-from ptp_tui.robot import LINEAR_UNITS, Joint, LockedJoint, Payload, Robot, inertia_problem
+from ptp_tui.robot_types import LINEAR_UNITS, Joint, LockedJoint, Payload, Robot, inertia_problem
 
 REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
 PRISMATIC = {"JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"}

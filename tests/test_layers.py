@@ -20,12 +20,12 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ptp_tui"
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("base", ("ptp_tui", "errors", "names", "json_text", "progress", "atomic", "config", "report")),
     ("core math", ("profile", "planner", "motion", "continuous")),
-    ("robot", ("robot", "robot_path", "robot_folder", "urdf", "dynamics", "limits", "waypoints", "robot_check",
+    ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "limits", "waypoints", "robot_check",
                "robot_init")),
     ("verify", ("verify", "torque_safe", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "recheck", "consistency")),
     ("batch/export", ("jobs", "batch", "dask_run", "export")),
-    ("cli/tui", ("cli", "__main__", "robot_cli", "export_commands", "tui")),
+    ("cli/tui", ("cli", "cli_errors", "__main__", "robot_cli", "export_commands", "tui")),
 )
 
 # Upward edges of today's code, in files still to be reshaped (issue 14 items 4, 5, 7).
@@ -34,8 +34,6 @@ KNOWN_UPWARD = {
 }
 # Import circles of today's code (each as its set of modules), same reason.
 KNOWN_CIRCLES = {
-    frozenset({"cli", "robot_cli", "export_commands"}),  # the command modules take `guarded` from cli
-    frozenset({"robot", "robot_folder", "urdf"}),  # robot.load_robot forwards until jobs.py, tui/session.py switch
     frozenset({"jobs", "dask_run"}),  # the executors take the job's types from jobs.py: batch/ (item 4)
 }
 
@@ -156,11 +154,9 @@ def test_upward_edges_are_found() -> None:
     assert upward({"profile": {"cli"}, "cli": {"profile"}}) == {("profile", "cli")}
 
 
-def test_the_robot_types_do_not_import_the_readers() -> None:
-    """robot.py imports neither urdf.py nor robot_folder.py at module level (its forward is lazy)."""
-    tree = ast.parse(MODULES["robot"].read_text(encoding="utf-8"))
-    top = {n.module for n in tree.body if isinstance(n, ast.ImportFrom)}
-    assert not top & {"ptp_tui.urdf", "ptp_tui.robot_folder"}
+def test_the_robot_types_import_no_reader() -> None:
+    """robot_types.py imports no other package module but errors, so the readers and the rest can all take it."""
+    assert GRAPH["robot_types"] <= {"errors"}
 
 
 def loaded_after(statement: str) -> list[str]:
