@@ -3,16 +3,24 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from dataclasses import fields
+from typing import Any, TypeVar
 
 import numpy as np
 
 from ptp_tui.continuous import ContinuousTrajectory, Zone
+from ptp_tui.errors import PtpError
 from ptp_tui.options import PlanOptions
 from ptp_tui.pipeline import METHODS, plan_file, plan_robot  # noqa: F401  (METHODS, plan_robot: the API's names)
 from ptp_tui.pipeline import PlannedRun as CheckedPlan
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot
+from ptp_tui.summaries import (
+    ContinuousSegmentRow, DynamicConfiguration, JointLimits, LimitsSummary, SegmentRow, TabulatedConfiguration,
+    TabulatedJointLimits, TrajectorySummary,
+)
+
+Row = TypeVar("Row", SegmentRow, ContinuousSegmentRow)
 
 
 def plan_checked(
@@ -36,7 +44,9 @@ def plan_checked(
     return plan_file(robot, positions, options).runs[0]
 
 
-def segment_summary(traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+def segment_summary(
+    traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None
+) -> list[SegmentRow] | list[ContinuousSegmentRow]:
     """Per segment (those at the indices `take`, default all): duration, max-displacement joint, operational
     factors and limiting joints.
 
@@ -63,17 +73,17 @@ def segment_summary(traj: Trajectory | ContinuousTrajectory, take: np.ndarray | 
         "planned_jerk": traj.planned.jerk[pick, 0],
     }
     limited = [{q: j for q, j in zip("vaj", row) if j is not None} for row in names[limiting[pick]].tolist()]
-    return _rows({**columns, "limited_by": limited})
+    return _rows(SegmentRow, {**columns, "limited_by": limited})
 
 
-def _rows(columns: dict[str, Any]) -> list[dict[str, Any]]:
-    """One dict per row of equally long columns (arrays become plain Python numbers)."""
+def _rows(row: type[Row], columns: dict[str, Any]) -> list[Row]:
+    """One `row` per row of equally long columns, named and ordered as its fields (arrays become Python numbers)."""
+    assert tuple(columns) == tuple(f.name for f in fields(row)), f"the columns of {row.__name__}"
     values = [c.tolist() if isinstance(c, np.ndarray) else c for c in columns.values()]
-    keys = tuple(columns)
-    return [dict(zip(keys, row)) for row in zip(*values)]
+    return [row(*cells) for cells in zip(*values)]
 
 
-def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = None) -> list[dict[str, Any]]:
+def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = None) -> list[ContinuousSegmentRow]:
     """Per segment of a continuous trajectory (those at `take`, default all): its times and, per joint, how it
     passes the waypoint it ends on."""
     names = traj.joint_names
@@ -83,7 +93,7 @@ def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = Non
     def per_joint(values: np.ndarray) -> list[dict[str, float]]:
         return [dict(zip(names, row)) for row in values[1:][pick].tolist()]
 
-    return _rows({
+    return _rows(ContinuousSegmentRow, {
         "segment": np.arange(1, traj.n_segments + 1)[pick],
         "start_time": traj.start_times[pick],
         "duration": traj.durations[pick],
@@ -96,63 +106,60 @@ def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = Non
 
 def trajectory_summary(
     traj: Trajectory | ContinuousTrajectory, source: str, take: np.ndarray | None = None
-) -> dict[str, Any]:
-    """The whole plan as plain data, the same as `ptp plan --json` prints (only the segments at `take`, if given)."""
-    extra = {"blend": traj.blend} if isinstance(traj, ContinuousTrajectory) else {}
-    return {
-        "source": source,
-        "method": traj.method,
-        **extra,
-        "total_time": traj.total_time,
-        "n_segments": traj.n_segments,
-        "segments": segment_summary(traj, take),
-    }
+) -> TrajectorySummary:
+    """The whole plan, whose `json()` is what `ptp plan --json` prints (only the segments at `take`, if given)."""
+    blend = traj.blend if isinstance(traj, ContinuousTrajectory) else None
+    rows = tuple(segment_summary(traj, take))
+    return TrajectorySummary(source, traj.method, blend, traj.total_time, traj.n_segments, rows)
 
 
-def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None) -> dict[str, Any]:
-    """Every joint's limits as plain data, as `ptp limits --json` prints them.
+def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None) -> LimitsSummary:
+    """Every joint's limits, as `ptp limits` shows them (`json()`: as `ptp limits --json` prints them).
 
     Dynamic robots: at each configuration (default: home), the quantities of the paper's
     Tables 2 to 5. Tabulated robots: their named configurations (no q to evaluate at).
     """
-    from ptp_tui.errors import PtpError
-    from ptp_tui.limits import cannot_hold, configuration_limits
-
-    head = {"robot": robot.name, "torque_margin": robot.torque_margin, "accel_time": robot.accel_time}
+    head = (robot.name, robot.torque_margin, robot.accel_time)
     if not robot.has_dynamics:
-        if configurations:
-            raise PtpError(
-                f"robot {robot.name} has tabulated limits per named configuration ({', '.join(robot.configs)}); "
-                "--at applies to robots with a URDF"
-            )
-        tables = [
-            {"name": name, "joints": [
-                {"name": j.name, "rated_torque": j.rated_torque, "max_velocity": float(t.velocity[i]),
-                 "max_acceleration": float(t.acceleration[i]), "max_jerk": float(t.jerk[i])}
-                for i, j in enumerate(robot.joints)
-            ]}
-            for name, t in robot.configs.items()
-        ]
-        return {**head, "kind": "tabulated", "configurations": tables}
+        return LimitsSummary(*head, "tabulated", tabulated_limits(robot, configurations))
     if not configurations:
         if robot.home is None:
             raise PtpError(f"robot {robot.name}: its sheet gives no home configuration; pass one with --at")
         named = [("home", robot.home)]
     else:
         named = [(f"--at {k + 1}", q) for k, q in enumerate(configurations)]
-    out = []
-    for name, q in named:
-        c = configuration_limits(robot, q)
-        out.append({"name": name, "q": c.q.tolist(), "joints": [
-            {"name": j.name, "prismatic": j.prismatic, "inertia": float(c.inertia[i]), "gravity_torque": float(c.gravity[i]),
-             "rated_torque": float(c.rated[i]), "margin_torque": float(c.margin[i]),
-             "max_velocity": float(c.velocity[i]), "max_acceleration": _number(c.acceleration[i]),
-             "max_acceleration_alone": _number(c.alone[i]), "max_jerk": _number(c.jerk[i]),
-             "holds": bool(c.holds[i]), "from_urdf": list(j.from_urdf),
-             "problem": None if c.holds[i] else cannot_hold(robot, i, c.q, c.gravity[i])}
+    return LimitsSummary(*head, "dynamic", tuple(dynamic_limits(robot, name, q) for name, q in named))
+
+
+def tabulated_limits(robot: Robot, configurations: list[np.ndarray] | None) -> tuple[TabulatedConfiguration, ...]:
+    """A tabulated robot's named configurations (it has no q to evaluate at, so `configurations` is refused)."""
+    if configurations:
+        raise PtpError(
+            f"robot {robot.name} has tabulated limits per named configuration ({', '.join(robot.configs)}); "
+            "--at applies to robots with a URDF"
+        )
+    return tuple(
+        TabulatedConfiguration(name, tuple(
+            TabulatedJointLimits(j.name, j.rated_torque, float(t.velocity[i]), float(t.acceleration[i]), float(t.jerk[i]))
             for i, j in enumerate(robot.joints)
-        ]})
-    return {**head, "kind": "dynamic", "configurations": out}
+        ))
+        for name, t in robot.configs.items()
+    )
+
+
+def dynamic_limits(robot: Robot, name: str, q: np.ndarray) -> DynamicConfiguration:
+    """A dynamic robot's limits at configuration `q` (the paper's Tables 2 to 5)."""
+    from ptp_tui.limits import cannot_hold, configuration_limits
+
+    c = configuration_limits(robot, q)
+    return DynamicConfiguration(name, tuple(c.q.tolist()), tuple(
+        JointLimits(
+            j.name, j.prismatic, float(c.inertia[i]), float(c.gravity[i]), float(c.rated[i]), float(c.margin[i]),
+            float(c.velocity[i]), _number(c.acceleration[i]), _number(c.alone[i]), _number(c.jerk[i]),
+            bool(c.holds[i]), j.from_urdf, None if c.holds[i] else cannot_hold(robot, i, c.q, c.gravity[i]),
+        )
+        for i, j in enumerate(robot.joints)
+    ))
 
 
 def _number(x: float) -> float | None:

@@ -23,6 +23,7 @@ from ptp_tui.errors import PtpError
 from ptp_tui.export_commands import export, plot
 from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES, METHOD_NAMES
 from ptp_tui.robot_cli import robot_app
+from ptp_tui.summaries import TrajectorySummary
 
 
 class PtpGroup(TyperGroup):
@@ -221,7 +222,8 @@ def plan(
         checks = check_summaries(safe, reports)
         from ptp_tui.json_text import dumps
 
-        typer.echo(dumps({**header, "trajectories": summaries, "comparison": comparison(summaries), **checks}))
+        plans = [s.json() for s in summaries]
+        typer.echo(dumps({**header, "trajectories": plans, "comparison": comparison(summaries), **checks}))
         exit_if_failed(reports, str(waypoints))
         return
     from ptp_tui.report import format_comparison, format_plan
@@ -265,7 +267,7 @@ def check_summaries(safe: list, reports: list) -> dict[str, Any]:
 
     blocks: dict[str, Any] = {}
     if safe:
-        blocks["torque_safe"] = [torque_safe_summary(s) for s in safe]
+        blocks["torque_safe"] = [torque_safe_summary(s).json() for s in safe]
     if reports:
         blocks["verification"] = [report_summary(r) for r in reports]
     return blocks
@@ -291,13 +293,13 @@ def exit_if_failed(reports: list, source: str) -> None:
         fail(f"{source}: verification failed: {format_violation(worst)}", 1)
 
 
-def comparison(summaries: list[dict]) -> dict[str, Any] | None:
+def comparison(summaries: list[TrajectorySummary]) -> dict[str, Any] | None:
     """Per-segment and total time of each method, with the ratio to the first (proposed) method."""
     if len(summaries) < 2:
         return None
     from ptp_tui.report import time_ratios
 
-    return time_ratios(summaries)
+    return time_ratios(summaries).json()
 
 
 @app.command("verify")
@@ -392,7 +394,7 @@ def limits(
     configurations = [guarded(2, lambda t=text: parse_configuration(t, bot, degrees)) for text in at or []]
     summary = guarded(2, lambda: limits_summary(bot, configurations))
     if as_json:
-        typer.echo(json.dumps(summary, indent=2))
+        typer.echo(json.dumps(summary.json(), indent=2))
         return
     from ptp_tui.report import format_limits
 

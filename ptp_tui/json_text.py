@@ -13,12 +13,13 @@ ENCODE = json.JSONEncoder().encode  # the C encoder, set up once
 
 
 def dumps(value: Any, level: int = 0) -> str:
-    """`value` as JSON indented by two spaces a level; a list of records holds one compact record per line."""
+    """`value` as JSON indented by two spaces a level (a tuple as a list); a list of records holds one compact record
+    per line."""
     pad, inner = "  " * level, "  " * (level + 1)
     if isinstance(value, dict) and value:
         items = [f"{inner}{json.dumps(str(k))}: {dumps(v, level + 1)}" for k, v in value.items()]
         return "{\n" + ",\n".join(items) + f"\n{pad}}}"
-    if isinstance(value, list) and value:
+    if isinstance(value, (list, tuple)) and value:
         if _record(value[0]):  # the rows of a table: every one is alike
             items = [inner + ENCODE(v) for v in value]
         else:
@@ -29,4 +30,4 @@ def dumps(value: Any, level: int = 0) -> str:
 
 def _record(value: Any) -> bool:
     """A dict of plain values or of dicts of them: one row of a table, short enough for a line."""
-    return isinstance(value, dict) and all(not isinstance(v, (list, dict)) or _record(v) for v in value.values())
+    return isinstance(value, dict) and all(not isinstance(v, (list, tuple, dict)) or _record(v) for v in value.values())

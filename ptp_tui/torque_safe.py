@@ -25,6 +25,7 @@ from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import METHODS, SegmentLimits, State, Trajectory, plan
 from ptp_tui.robot import Robot
+from ptp_tui.summaries import SlowedSegment, TorqueSafeSummary
 from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
 
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
@@ -103,16 +104,13 @@ def torque_safe_plans(robot: Robot, trajs: list[Any], config: str | None, accel:
     return [safe(t) for t in trajs]
 
 
-def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
-    """Plain data for --json: the time before and after, and the factors of every slowed segment."""
-    return {
-        "method": result.trajectory.method, "time_before": result.time_before,
-        "time_after": result.trajectory.total_time, "time_cost": result.time_cost,
-        "slowed": [
-            {"segment": int(k) + 1, "velocity_factor": float(v), "acceleration_factor": float(a), "jerk_factor": float(j)}
-            for k, (v, a, j) in zip(result.slowed, result.factors[result.slowed])
-        ],
-    }
+def torque_safe_summary(result: TorqueSafePlan) -> TorqueSafeSummary:
+    """For --json: the time before and after, and the factors of every slowed segment."""
+    slowed = tuple(
+        SlowedSegment(int(k) + 1, float(v), float(a), float(j))
+        for k, (v, a, j) in zip(result.slowed, result.factors[result.slowed])
+    )
+    return TorqueSafeSummary(result.trajectory.method, result.time_before, result.trajectory.total_time, result.time_cost, slowed)
 
 
 def _search(

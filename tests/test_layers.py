@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ptp_tui"
 
 # Lowest first; a module may import from its own layer and those below it, never from a higher one.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("base", ("ptp_tui", "errors", "names", "json_text", "progress", "atomic", "config", "report")),
+    ("base", ("ptp_tui", "errors", "names", "json_text", "progress", "atomic", "config", "summaries", "report")),
     ("core math", ("profile", "planner", "motion", "continuous")),
     ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "limits", "waypoints", "robot_check",
                "robot_init")),

@@ -201,10 +201,10 @@ def test_the_summary_of_picked_segments_is_those_rows_of_the_whole(paper6, tmp_p
 def test_summary_rows_match_the_trajectory_segment_by_segment(paper6, tmp_path):
     traj = plan_robot(paper6, random_csv(tmp_path / "wp.csv", 80))
     for k, row in enumerate(segment_summary(traj)):
-        assert row["duration"] == traj.profiles.duration[k] and row["start_time"] == traj.start_times[k]
-        assert row["max_joint"] == traj.joint_names[traj.max_joint[k]]
+        assert row.duration == traj.profiles.duration[k] and row.start_time == traj.start_times[k]
+        assert row.max_joint == traj.joint_names[traj.max_joint[k]]
         active = ["v"] * bool(traj.profiles.t_cruise[k] > 0) + ["a"] * bool(traj.profiles.t_acc[k] > 2 * traj.profiles.t_jerk[k]) + ["j"]
-        assert row["limited_by"] == {q: traj.joint_names[traj.limiting_joints[k, "vaj".index(q)]] for q in active}
+        assert row.limited_by == {q: traj.joint_names[traj.limiting_joints[k, "vaj".index(q)]] for q in active}
 
 
 def test_long_joint_names_keep_the_table_aligned(robots):

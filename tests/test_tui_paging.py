@@ -30,7 +30,7 @@ def test_segments_table_pages_and_turns_at_its_edges(monkeypatch):
         await pilot.press("down")  # past the page's last row: the next page
         await pilot.pause()
         assert app.segment == 3 and table.first == 3 and table.cursor_row == 0
-        assert cells(table, 0)[0] == "4" and cells(table, 0)[2] == f"{summary[3]['duration']:.4f}"
+        assert cells(table, 0)[0] == "4" and cells(table, 0)[2] == f"{summary[3].duration:.4f}"
         await pilot.press("up")
         await pilot.pause()
         assert app.segment == 2 and table.first == 0 and table.cursor_row == 2

@@ -18,6 +18,7 @@ from textual.widgets import DataTable
 
 from ptp_tui.api import segment_summary, trajectory_summary
 from ptp_tui.report import time_ratios
+from ptp_tui.summaries import ContinuousSegmentRow, SegmentRow
 from ptp_tui.tui.session import Run
 from ptp_tui.verify import VerifyReport
 
@@ -216,21 +217,21 @@ class SegmentsTable(PagedTable):
             self.move_to(segment - self.first)
 
 
-def _segment(s: dict) -> list:
-    limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
+def _segment(s: SegmentRow) -> list:
+    limited = " ".join(f"{q}:{j}" for q, j in s.limited_by.items()) or "-"
     return [
-        s["segment"], number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
-        number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
-        number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
+        s.segment, number(s.start_time, 3), number(s.duration), s.max_joint or "-",
+        number(s.displacement), factor(s.vsf_o), factor(s.asf_o), factor(s.jsf_o), limited,
+        number(s.planned_velocity, 3), number(s.planned_acceleration, 3), number(s.planned_jerk, 2),
     ]
 
 
-def _continuous_segment(s: dict) -> list:
-    speeds = s["end_velocity"]
+def _continuous_segment(s: ContinuousSegmentRow) -> list:
+    speeds = s.end_velocity
     fastest = max(speeds, key=lambda j: abs(speeds[j]))
-    deviation = max(abs(d) for d in s["end_deviation"].values())
+    deviation = max(abs(d) for d in s.end_deviation.values())
     return [
-        s["segment"], number(s["start_time"], 3), number(s["duration"]), number(s["displacement"]),
+        s.segment, number(s.start_time, 3), number(s.duration), number(s.displacement),
         number(abs(speeds[fastest]), 3), fastest if round(speeds[fastest], 3) else "-", number(deviation, 6),
     ]
 
@@ -293,17 +294,16 @@ class CompareTable(Table):
     def show(self, runs: list[Run], segment: int) -> None:
         summaries = [trajectory_summary(r.trajectory, r.source) for r in runs]
         table = time_ratios(summaries)
-        methods = table["methods"]
+        methods = table.methods
         first = methods[0]
-        ratio_key = "ratio_to_" + first
         self.set_columns(("seg", *(f"{m} s" for m in methods), *(f"{m}/{first}" for m in methods[1:])))
 
         def row(label: object, times: dict[str, float], ratios: dict[str, float | None]) -> list:
             ratio_cells = [Text("-" if ratios[m] is None else f"{ratios[m]:.3f}", justify="right") for m in methods[1:]]
             return [label, *(number(times[m]) for m in methods), *ratio_cells]
 
-        rows = [row(s["segment"], s["times"], s[ratio_key]) for s in table["segments"]]
-        rows.append(row(Text("total", style="bold"), table["total"], table["total_ratio"]))
+        rows = [row(s.segment, s.times, s.ratios) for s in table.segments]
+        rows.append(row(Text("total", style="bold"), table.total, table.total_ratio))
         self.fill(rows, segment)
 
 
@@ -317,10 +317,10 @@ class WhatIfTable(Table):
         before = (run.original or run).trajectory.durations
         rows = []
         for s in segment_summary(run.trajectory):
-            k = s["segment"] - 1
-            change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
+            k = s.segment - 1
+            change = (s.duration / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
             rows.append([
-                k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
-                *(factor(s.get(key)) for key in ("vsf_o", "asf_o", "jsf_o")),
+                k + 1, number(s.duration), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
+                *(factor(getattr(s, key, None)) for key in ("vsf_o", "asf_o", "jsf_o")),  # none for continuous
             ])
         self.fill(rows, self.cursor_row)
