@@ -80,7 +80,7 @@ def _rows(row: type[Row], columns: dict[str, Any]) -> list[Row]:
     """One `row` per row of equally long columns, named and ordered as its fields (arrays become Python numbers)."""
     assert tuple(columns) == tuple(f.name for f in fields(row)), f"the columns of {row.__name__}"
     values = [c.tolist() if isinstance(c, np.ndarray) else c for c in columns.values()]
-    return [row(*cells) for cells in zip(*values)]
+    return list(map(row, *values))
 
 
 def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = None) -> list[ContinuousSegmentRow]:

@@ -59,7 +59,7 @@ class TrajectorySummary:
         head: dict[str, Any] = {"source": self.source, "method": self.method}
         if self.blend is not None:
             head["blend"] = self.blend
-        rows = [vars(s) for s in self.segments]  # each row's own fields, read only by the encoder
+        rows = list(map(vars, self.segments))  # each row's own fields, read only by the encoder
         return {**head, "total_time": self.total_time, "n_segments": self.n_segments, "segments": rows}
 
 
