@@ -250,7 +250,7 @@ class TrajectoryBatch:
     method: str
     waypoints: tuple[np.ndarray, ...]  # each path's (n_points, n_joints)
     rows: tuple[slice, ...]  # each path's segments in `segments`
-    segments: dict[str, Any]  # plan_segments of every segment of every path
+    segments: SegmentPlan | None  # plan_segments of every segment of every path (None: no path)
     shifted: np.ndarray  # (n_segments,) durations moved one segment later, 0 at the start of every path
 
     def __len__(self) -> int:
@@ -261,12 +261,13 @@ class TrajectoryBatch:
 
     def __getitem__(self, i: int) -> Trajectory:
         r, s = self.rows[i], self.segments
-        lim, used = s["limits"], s["planned"]
+        assert s is not None  # rows exist only with segments
+        lim, used = s.limits, s.planned
         return Trajectory(
             joint_names=self.joint_names, waypoints=self.waypoints[i], method=self.method,
-            limits=SegmentLimits(lim.velocity[r], lim.acceleration[r], lim.jerk[r]), max_joint=s["max_joint"][r],
-            dsf=s["dsf"][r], vsf=s["vsf"][r], asf=s["asf"][r], jsf=s["jsf"][r],
-            planned=SegmentLimits(used.velocity[r], used.acceleration[r], used.jerk[r]), profiles=s["profiles"].take(r),
+            limits=SegmentLimits(lim.velocity[r], lim.acceleration[r], lim.jerk[r]), max_joint=s.max_joint[r],
+            dsf=s.dsf[r], vsf=s.vsf[r], asf=s.asf[r], jsf=s.jsf[r],
+            planned=SegmentLimits(used.velocity[r], used.acceleration[r], used.jerk[r]), profiles=s.profiles.take(r),
             start_times=np.add.accumulate(self.shifted[r]),  # the sums plan's cumsum makes, restarting at 0
         )
 
@@ -289,7 +290,7 @@ def plan_many(
     if len(paths) != len(limits):
         raise ValueError(f"{len(paths)} waypoint arrays but {len(limits)} limits")
     if not paths:
-        return TrajectoryBatch(names, method, (), (), {}, np.zeros(0))
+        return TrajectoryBatch(names, method, (), (), None, np.zeros(0))
     points = tuple(np.asarray(w, float) for w in paths)
     sizes = np.array([w.shape[0] for w in points])
     if (sizes < 1).any():
@@ -310,7 +311,7 @@ def plan_many(
                 raise PtpError(f"input {i + 1}: {exc}") from None
         raise
     segments = plan_segments(delta, planning)
-    shifted = np.concatenate([[0.0], segments["profiles"].duration[:-1]])
+    shifted = np.concatenate([[0.0], segments.profiles.duration[:-1]])
     starts = ends[:-1]
     shifted[starts[starts < shifted.size]] = 0.0
     return TrajectoryBatch(names, method, points, rows, segments, shifted[: delta.shape[0]])
@@ -339,7 +340,22 @@ def check_method(method: str) -> None:
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
 
 
-def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> dict[str, Any]:
+@dataclass(frozen=True)
+class SegmentPlan:
+    """The per-segment fields of a Trajectory (its fields of the same names), before the segments are put
+    one after the other in time."""
+
+    limits: SegmentLimits
+    max_joint: np.ndarray
+    dsf: np.ndarray
+    vsf: np.ndarray
+    asf: np.ndarray
+    jsf: np.ndarray
+    planned: SegmentLimits
+    profiles: Profiles
+
+
+def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> SegmentPlan:
     """The per-segment fields of a Trajectory for displacements `delta` (n_seg, n_joints) under `planning`."""
     size = np.abs(delta)
     moving = row_reduce(np.maximum, size) > 0.0
@@ -350,11 +366,8 @@ def plan_segments(delta: np.ndarray, planning: SegmentLimits) -> dict[str, Any]:
 
     factors = [scale_factors(lim, dsf, max_joint) for lim in planning.quantities()]
     used = [lim[rows, index] * row_reduce(np.minimum, f) for lim, f in zip(planning.quantities(), factors)]
-    return {
-        "limits": planning, "max_joint": max_joint, "dsf": dsf, "vsf": factors[0], "asf": factors[1],
-        "jsf": factors[2], "planned": SegmentLimits(*(u[:, None] for u in used)),
-        "profiles": plan_profiles(d_max, *used),
-    }
+    planned = SegmentLimits(*(u[:, None] for u in used))
+    return SegmentPlan(planning, max_joint, dsf, *factors, planned, plan_profiles(d_max, *used))
 
 
 def row_reduce(ufunc: np.ufunc, x: np.ndarray) -> np.ndarray:
@@ -370,8 +383,8 @@ def row_reduce(ufunc: np.ufunc, x: np.ndarray) -> np.ndarray:
     return out
 
 
-def assemble(waypoints: np.ndarray, joint_names: tuple[str, ...], method: str, parts: dict[str, Any]) -> Trajectory:
+def assemble(waypoints: np.ndarray, joint_names: tuple[str, ...], method: str, p: SegmentPlan) -> Trajectory:
     """The Trajectory through `waypoints` from its per-segment fields, segments one after the other."""
-    durations = parts["profiles"].duration
+    durations = p.profiles.duration
     starts = np.concatenate([[0.0], np.cumsum(durations)[:-1]]) if len(durations) else np.zeros(0)
-    return Trajectory(joint_names=joint_names, waypoints=waypoints, method=method, start_times=starts, **parts)
+    return Trajectory(joint_names, waypoints, method, p.limits, p.max_joint, p.dsf, p.vsf, p.asf, p.jsf, p.planned, p.profiles, starts)
