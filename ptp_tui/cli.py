@@ -362,13 +362,13 @@ def robots(as_json: Annotated[bool, typer.Option("--json", help="Print the robot
 
     rows = robot_rows()
     if as_json:
-        typer.echo(json.dumps(rows, indent=2))
+        typer.echo(json.dumps([r.json() for r in rows], indent=2))
         return
-    w = max([5, *(len(r["name"]) for r in rows)])
+    w = max([5, *(len(r.name) for r in rows)])
     for r in rows:
-        about = f"unusable: {r['error']}" if r["error"] else f"{r['joints']} joints  {r['kind']:<22} {r['description']}"
-        hidden = " (hidden by an earlier robot of this name)" if r["shadowed"] else ""
-        typer.echo(f"{r['name']:<{w}} {r['origin']:<10} {about}  [{r['folder']}]{hidden}")
+        about = f"unusable: {r.error}" if r.error else f"{r.joints} joints  {r.kind:<22} {r.description}"
+        hidden = " (hidden by an earlier robot of this name)" if r.shadowed else ""
+        typer.echo(f"{r.name:<{w}} {r.origin:<10} {about}  [{r.folder}]{hidden}")
 
 
 @app.command()

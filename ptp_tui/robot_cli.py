@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -53,21 +54,42 @@ def check(
         raise typer.Exit(1)
 
 
-def robot_rows() -> list[dict[str, Any]]:
-    """Every robot on the search path as plain data: name, origin, folder, and what it is (or why it is unusable)."""
+@dataclass(frozen=True)
+class RobotRow:
+    """One robot on the search path, as `ptp robots` lists it: where it is and what it is, or why it is unusable."""
+
+    name: str
+    origin: str  # ./robots, PTP_ROBOTS or bundled
+    folder: str
+    shadowed: bool  # hidden by an earlier robot of the same name
+    error: str | None  # why it cannot be loaded; then the fields below are unknown
+    joints: int = 0
+    kind: str = ""  # "dynamic" or "tabulated (A, B, ...)"
+    description: str = ""
+    locked: tuple[str, ...] = ()  # the joints held still
+
+    def json(self) -> dict[str, Any]:
+        """As `ptp robots --json` prints it (an unusable robot without what is unknown of it)."""
+        row = asdict(self)
+        return {k: row[k] for k in UNUSABLE_KEYS} if self.error else row
+
+
+UNUSABLE_KEYS = ("name", "origin", "folder", "shadowed", "error")
+
+
+def robot_rows() -> list[RobotRow]:
+    """Every robot on the search path: name, origin, folder, and what it is (or why it is unusable)."""
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.robot_path import find_robots
 
     rows = []
     for found in find_robots():
-        row: dict[str, Any] = {"name": found.name, "origin": found.origin, "folder": str(found.folder),
-                               "shadowed": found.shadowed, "error": None}
+        where = (found.name, found.origin, str(found.folder), found.shadowed)
         try:
             bot = load_robot(found.folder)
         except PtpError as exc:
-            rows.append({**row, "error": str(exc)})
+            rows.append(RobotRow(*where, str(exc)))
             continue
         kind = "dynamic" if bot.has_dynamics else f"tabulated ({', '.join(bot.configs)})"
-        rows.append({**row, "joints": bot.n_joints, "kind": kind, "description": bot.description,
-                     "locked": [j.name for j in bot.locked]})
+        rows.append(RobotRow(*where, None, bot.n_joints, kind, bot.description, tuple(j.name for j in bot.locked)))
     return rows

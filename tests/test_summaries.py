@@ -3,6 +3,7 @@ the comparison's ratios are the times over the first method's; a tuple prints in
 
 import dataclasses
 import json
+import os
 import subprocess
 import sys
 
@@ -99,3 +100,16 @@ def test_a_tuple_prints_as_the_list_would(values):
     as_tuples = tuple(tuple(v) if isinstance(v, list) else v for v in values)
     assert dumps({"x": as_tuples}) == dumps({"x": values})
     assert json.loads(dumps({"x": as_tuples})) == {"x": values}
+
+
+def test_the_robots_json_holds_a_robot_rows_fields_and_an_unusable_ones_known_ones(tmp_path):
+    from ptp_tui.robot_cli import UNUSABLE_KEYS, RobotRow
+
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "robot.toml").write_text("nonsense = [\n")
+    env = {**os.environ, "PTP_ROBOTS": str(tmp_path)}
+    printed = subprocess.run([sys.executable, "-m", "ptp_tui", "robots", "--json"], capture_output=True, text=True,
+                             check=True, env=env, cwd=tmp_path)
+    rows = {r["name"]: r for r in json.loads(printed.stdout)}
+    assert tuple(rows["broken"]) == UNUSABLE_KEYS and "not valid TOML" in rows["broken"]["error"]
+    assert list(rows["paper6"]) == [f.name for f in dataclasses.fields(RobotRow)] and rows["paper6"]["joints"] == 6
