@@ -10,6 +10,7 @@ import numpy as np
 
 from ptp_tui.continuous import ContinuousTrajectory, Zone
 from ptp_tui.errors import PtpError
+from ptp_tui.limits import cannot_hold, configuration_limits
 from ptp_tui.options import PlanOptions
 from ptp_tui.pipeline import METHODS, plan_file, plan_robot  # noqa: F401  (METHODS, plan_robot: the API's names)
 from ptp_tui.pipeline import PlannedRun as CheckedPlan
@@ -149,8 +150,6 @@ def tabulated_limits(robot: Robot, configurations: list[np.ndarray] | None) -> t
 
 def dynamic_limits(robot: Robot, name: str, q: np.ndarray) -> DynamicConfiguration:
     """A dynamic robot's limits at configuration `q` (the paper's Tables 2 to 5)."""
-    from ptp_tui.limits import cannot_hold, configuration_limits
-
     c = configuration_limits(robot, q)
     return DynamicConfiguration(name, tuple(c.q.tolist()), tuple(
         JointLimits(
