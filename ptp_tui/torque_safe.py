@@ -1,16 +1,18 @@
 """Torque-safe planning: slow down exactly the segments whose verified torque exceeds rated torque.
 
 A failing segment is re-planned (through `planner.plan`) with its velocity,
-acceleration and jerk limits scaled by f, f^2 and f^3. That is a pure time scaling
-of the same motion: the path in joint space is unchanged and runs 1/f times slower,
-so inertial, Coriolis and centrifugal torques shrink by f^2, viscous friction by f,
-and gravity stays. Scaling only acceleration and jerk (f^2, f^3, velocity kept) is
-tried as well, and the faster of the two that passes is kept. Every segment starts
-and ends at rest, so segments are independent and each failing one gets its own f,
-found by bisection (all failing segments at once) to a relative `precision`, then
-confirmed by verifying the whole result. A segment that still fails as f
-approaches 0 needs more than rated torque to hold its path against gravity and
-friction, and is reported as an error.
+acceleration and jerk limits scaled down by factors found per segment and per
+quantity. Three ways of slowing it by one number f are bisected (all failing
+segments at once) to a relative `precision`: a pure time scaling (f, f^2, f^3: the
+same path 1/f times slower, so inertial, Coriolis and centrifugal torques shrink by
+f^2, viscous friction by f, and gravity stays); acceleration and jerk alone (1, f^2,
+f^3); and the acceleration alone (1, f, 1), since the jerk enters the torque only
+through the acceleration it builds. The fastest that passes is kept, then each of
+its factors is raised back towards 1 as far as torque allows with the others held
+(`_raise`), and the whole result is verified again. Every segment starts and ends at
+rest, so segments are independent. A segment that still fails as f approaches 0
+needs more than rated torque to hold its path against gravity and friction, and is
+reported as an error.
 """
 
 from __future__ import annotations
@@ -31,6 +33,10 @@ PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
 CHUNK = 65536  # samples evaluated at once when checking torque
+# Ways of slowing a segment by one number f, as powers of f on its (v, a, j) limits: a time scaling;
+# acceleration and jerk alone (the velocity kept); the acceleration alone (velocity and jerk kept).
+WAYS = ((1, 2, 3), (0, 2, 3), (0, 1, 0))
+RAISE_ORDER = (2, 0, 1)  # jerk, velocity, acceleration: the order `_raise` frees the factors in
 TORQUE_SHARES = (1.0 - 1e-3, 0.99)  # of rated torque: what candidate segments may use, leaving room between samples
 
 
@@ -58,10 +64,10 @@ def torque_safe(
 ) -> TorqueSafePlan:
     """Re-plan `traj` (planned under `limits`) so that no joint exceeds its rated torque anywhere.
 
-    Two ways of slowing a segment are searched, and the faster that passes is kept:
-    a time scaling (v, a, j times f, f^2, f^3) and the same on acceleration and jerk
-    only (v kept), which is faster when the excess torque is in the acceleration
-    phases but cannot help when cruising alone exceeds rated torque.
+    The ways of slowing a segment (`WAYS`) are searched and the fastest that passes is
+    kept: a time scaling helps wherever the excess is; keeping the velocity (and the
+    jerk) is faster when it is in the acceleration phases, but cannot help when
+    cruising alone exceeds rated torque. Its factors are then raised one by one.
     """
     if not robot.has_dynamics or any(j.rated_torque is None for j in robot.joints):
         raise PtpError(f"robot {robot.name}: --torque-safe needs a dynamic model (a URDF) and rated torques")
@@ -72,10 +78,12 @@ def torque_safe(
     failing = torque_use(robot, traj, rated, (RATE, rate)) > 1.0 + TOLERANCE
     if not failing.any():
         return TorqueSafePlan(traj, np.ones((traj.n_segments, 3)), traj.total_time)
-    options = [_search(robot, traj, limits, failing, keep, rated, precision) for keep in (False, True)]
+    options = np.stack([_search(robot, traj, limits, failing, powers, rated, precision) for powers in WAYS])
     durations = np.stack([_durations(traj, limits, f) for f in options])
     _check_possible(robot, traj, limits, failing & np.isinf(durations).all(axis=0), rated)
-    factors = np.where(failing[:, None], np.where((durations[1] < durations[0])[:, None], options[1], options[0]), 1.0)
+    fastest = options[np.argmin(durations, axis=0), np.arange(traj.n_segments)]
+    factors = np.where(failing[:, None], fastest, 1.0)
+    factors = _raise(robot, traj, limits, failing, factors, rated, precision)
     for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
         result = _replan(traj, limits, factors)
         still = torque_use(robot, result, rated, (RATE, rate)) > 1.0 + TOLERANCE
@@ -116,7 +124,7 @@ def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
 
 
 def _search(
-    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, keep_velocity: bool,
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, powers: tuple[int, int, int],
     rated: np.ndarray, precision: float,
 ) -> np.ndarray:
     """Bisection on f for every failing segment at once; the (n_segments, 3) factors of the largest passing f.
@@ -125,20 +133,80 @@ def _search(
     a segment 100 times slower costs no more to check. A segment for which no f down
     to SMALLEST passes gets factors of zero.
     """
-    low, high = np.zeros(traj.n_segments), np.ones(traj.n_segments)
-    while (active := failing & (high - low > precision * high) & (high > SMALLEST)).any():
+    def passes(f: np.ndarray, active: np.ndarray) -> np.ndarray:
+        return _passes(robot, traj, limits, _factors(np.where(active, f, 1.0), powers), rated, active)
+
+    f = _bisect(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
+    return _factors(np.where(failing, f, 1.0), powers)
+
+
+def _raise(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, factors: np.ndarray,
+    rated: np.ndarray, precision: float,
+) -> np.ndarray:
+    """Each factor of every slowed segment raised back towards 1 as far as torque allows, the others held.
+
+    A time scaling slows every quantity alike; the excess torque is usually in one of
+    them (inertia in the acceleration phases, or Coriolis and friction at cruise speed),
+    and the jerk enters the torque only through the acceleration it builds. So the
+    jerk, then the velocity, then the acceleration factor is bisected between its
+    value and 1 (one round of each); every step passes, and raising a limit never
+    lengthens the minimum-time profile, so the segment only gets faster.
+    """
+    for i in RAISE_ORDER:
+        factors = _raise_one(robot, traj, limits, failing & (factors[:, i] > 0.0) & (factors[:, i] < 1.0), factors, i,
+                             rated, precision)
+    return factors
+
+
+def _raise_one(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, slowed: np.ndarray, factors: np.ndarray, i: int,
+    rated: np.ndarray, precision: float,
+) -> np.ndarray:
+    """`factors` with column i of the `slowed` segments raised: to 1 if that passes, else bisected up to it."""
+    if not slowed.any():
+        return factors
+
+    def passes(x: np.ndarray, active: np.ndarray) -> np.ndarray:
+        trial = factors.copy()
+        trial[:, i] = np.where(active, x, factors[:, i])
+        return _passes(robot, traj, limits, trial, rated, active)
+
+    top = np.ones(traj.n_segments)
+    at_top = slowed & passes(top, slowed)
+    raised = factors.copy()
+    raised[:, i] = np.where(at_top, 1.0, _bisect(passes, factors[:, i], top, slowed & ~at_top, precision))
+    return raised
+
+
+def _bisect(
+    passes: Callable[[np.ndarray, np.ndarray], np.ndarray], low: np.ndarray, high: np.ndarray, active: np.ndarray,
+    precision: float, smallest: float = 0.0,
+) -> np.ndarray:
+    """Per active entry, the largest tried value in [low, high] that `passes`, to a relative `precision`.
+
+    `passes(x, active)` checks every active entry at once; `low` is taken to pass, and
+    entries whose bracket falls below `smallest` stop there.
+    """
+    while (todo := active & (high - low > precision * high) & (high > smallest)).any():
         middle = 0.5 * (low + high)
-        candidate = _replan(traj, limits, _factors(np.where(active, middle, 1.0), keep_velocity))
-        passes = torque_use(robot, candidate, rated, (), np.flatnonzero(active)) <= 1.0 + TOLERANCE
-        low = np.where(active & passes, middle, low)
-        high = np.where(active & ~passes, middle, high)
-    return _factors(np.where(failing, low, 1.0), keep_velocity)
+        ok = passes(np.where(todo, middle, low), todo)
+        low = np.where(todo & ok, middle, low)
+        high = np.where(todo & ~ok, middle, high)
+    return low
 
 
-def _factors(f: np.ndarray, keep_velocity: bool) -> np.ndarray:
-    """Multipliers on v, a, j for time scale f: (f, f^2, f^3), or (1, f^2, f^3) keeping the velocity limit."""
-    velocity = np.where(f > 0.0, 1.0, 0.0) if keep_velocity else f
-    return np.stack([velocity, f**2, f**3], axis=1)
+def _passes(
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, factors: np.ndarray, rated: np.ndarray, active: np.ndarray
+) -> np.ndarray:
+    """Whether each active segment, re-planned under `factors`, stays within rated torque (the quick estimate)."""
+    candidate = _replan(traj, limits, factors)
+    return torque_use(robot, candidate, rated, (), np.flatnonzero(active)) <= 1.0 + TOLERANCE
+
+
+def _factors(f: np.ndarray, powers: tuple[int, int, int]) -> np.ndarray:
+    """Multipliers on v, a, j for slow-down f along one of the WAYS: (f, f^2, f^3) is a time scaling."""
+    return f[:, None] ** np.array(powers, float)
 
 
 def torque_use(
@@ -181,7 +249,7 @@ def _check_possible(
     if not hopeless.any():
         return
     k = int(np.flatnonzero(hopeless)[0])
-    crawl = _replan(traj, limits, np.where(hopeless[:, None], _factors(np.full(traj.n_segments, SMALLEST), False), 1.0))
+    crawl = _replan(traj, limits, np.where(hopeless[:, None], _factors(np.full(traj.n_segments, SMALLEST), WAYS[0]), 1.0))
     t = check_times(crawl, ())
     t = t[crawl.segment_at(t) == k]
     use = np.abs(joint_torques(robot, crawl.evaluate(t))) / rated
