@@ -2,7 +2,9 @@
 
 The robots are the bundled UR5e, the bundled PUMA 560 with its friction taken away on both
 sides (TOPP-RA's torque constraint has no term linear in the path speed, where viscous
-friction would go) and the 7-joint test arm tests/data/robots/arm7 (a prismatic lift under a 6R arm).
+friction would go), the same PUMA with its Coulomb friction kept on both sides (TOPP-RA's
+constant friction term; the motion where torque_safe slows most segments) and the 7-joint
+test arm tests/data/robots/arm7 (a prismatic lift under a 6R arm).
 
 Every problem is a rest-to-rest straight joint-space segment between random configurations.
 ptp_tui plans them with coupled accelerations (limits.segment_limits(..., "coupled")) and
@@ -14,9 +16,11 @@ side). TOPP-RA has no jerk limit and no torque margin, so its time is a lower bo
 the ratio says how close the jerk-limited, torque-safe plan comes to it. The other rows
 take the margin (torque_margin 0) and then the jerk limit (accel_time 1 ms) away, to show
 what each costs; what is left is the price of one constant acceleration bound per segment
-against TOPP-RA's bound that follows the configuration along the path.
+against TOPP-RA's bound that follows the configuration along the path. Per robot it also
+splits the worst segment's ratio into those three parts, and counts how many segments above
+1.10 torque_safe slowed (the others run at their planning limits, untouched).
 
-    python tests/benchmarks/bench_toppra.py [--segments 100] [--grid 1000] [--robots ur5e,puma560,arm7] [--json PATH]
+    python tests/benchmarks/bench_toppra.py [--segments 100] [--grid 1000] [--robots ur5e,puma560,...] [--json PATH]
 """
 
 from __future__ import annotations
@@ -38,7 +42,11 @@ from ptp_tui.robot import Robot, load_robot
 from ptp_tui.torque_safe import torque_safe
 
 SEED = 5
-ROBOTS = {"ur5e": "ur5e", "puma560": "puma560", "arm7": str(ROOT / "tests" / "data" / "robots" / "arm7")}
+GOAL = 1.10  # ratio to TOPP-RA aimed at; over_goal counts the segments above it
+ARM7 = str(ROOT / "tests" / "data" / "robots" / "arm7")
+# name: (robot folder, whether its Coulomb friction is kept; viscous friction is always taken away)
+ROBOTS = {"ur5e": ("ur5e", False), "puma560": ("puma560", False), "puma560-coulomb": ("puma560", True),
+          "arm7": (ARM7, False)}
 
 
 class StraightLine(toppra.interpolator.AbstractGeometricPath):
@@ -70,7 +78,8 @@ def toppra_time(robot: Robot, q0: np.ndarray, q1: np.ndarray, grid: int) -> floa
     constraints = [
         toppra.constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
         toppra.constraint.JointTorqueConstraint(
-            lambda q, qd, qdd: pin.rnea(model, data, q, qd, qdd), np.stack([-rated, rated], axis=1), np.zeros(robot.n_joints)
+            lambda q, qd, qdd: pin.rnea(model, data, q, qd, qdd), np.stack([-rated, rated], axis=1),
+            np.array([j.coulomb_friction for j in robot.joints]),
         ),
     ]
     path = StraightLine(q0, q1)
@@ -82,17 +91,20 @@ def toppra_time(robot: Robot, q0: np.ndarray, q1: np.ndarray, grid: int) -> floa
     return float(np.sum(2.0 * np.diff(s) / (sd[:-1] + sd[1:])))
 
 
-def ptp_times(robot: Robot, waypoints: np.ndarray) -> tuple[np.ndarray, float]:
-    """Per segment, ptp_tui's torque-safe proposed duration with coupled limits; and the seconds it took."""
+def ptp_times(robot: Robot, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Per segment, ptp_tui's torque-safe proposed duration with coupled limits and whether torque_safe slowed it;
+    and the seconds it took."""
     start = time.perf_counter()
     limits = segment_limits(robot, waypoints, None, "coupled")
     safe = torque_safe(robot, plan(waypoints, limits, robot.joint_names, "proposed"), limits)
-    return safe.trajectory.durations, time.perf_counter() - start
+    slowed = np.isin(np.arange(len(waypoints) - 1), safe.slowed)
+    return safe.trajectory.durations, slowed, time.perf_counter() - start
 
 
-def frictionless(robot: Robot) -> Robot:
-    """The robot with no viscous or Coulomb friction (what TOPP-RA is given too)."""
-    joints = tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints)
+def without_friction(robot: Robot, keep_coulomb: bool) -> Robot:
+    """The robot with no viscous friction and, unless kept, no Coulomb friction (what TOPP-RA is given too)."""
+    joints = tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=j.coulomb_friction * keep_coulomb)
+                   for j in robot.joints)
     return dataclasses.replace(robot, joints=joints)
 
 
@@ -104,9 +116,10 @@ def configurations(robot: Robot, rng: np.random.Generator, count: int) -> np.nda
     return rng.uniform(low, high, (count, robot.n_joints))
 
 
-def robot_rows(name: str, segments: int, grid: int) -> tuple[list[dict], float]:
-    """Rows of one robot (as bundled, margin 0, no jerk limit) and its TOPP-RA grid convergence."""
-    robot = frictionless(load_robot(ROBOTS[name]))
+def robot_rows(name: str, segments: int, grid: int) -> tuple[list[dict], dict]:
+    """Rows of one robot (as bundled, margin 0, no jerk limit), its TOPP-RA grid convergence and worst segment."""
+    folder, keep_coulomb = ROBOTS[name]
+    robot = without_friction(load_robot(folder), keep_coulomb)
     waypoints = configurations(robot, np.random.default_rng(SEED), segments + 1)
     start = time.perf_counter()
     bound = np.array([toppra_time(robot, waypoints[k], waypoints[k + 1], grid) for k in range(segments)])
@@ -118,15 +131,25 @@ def robot_rows(name: str, segments: int, grid: int) -> tuple[list[dict], float]:
         "margin 0": dataclasses.replace(robot, torque_margin=0.0),
         "margin 0, accel_time 1 ms": dataclasses.replace(robot, torque_margin=0.0, accel_time=1e-3),
     }
-    rows = []
+    rows, ratios = [], []
     for label, bot in variants.items():
-        ours, seconds = ptp_times(bot, waypoints)
+        ours, slowed, seconds = ptp_times(bot, waypoints)
         r = ours / bound
+        over = r > GOAL
+        ratios.append(r)
         rows.append({"robot": name, "ptp_tui": label, "segments": segments, "ptp_tui_total_s": float(ours.sum()),
                      "toppra_total_s": float(bound.sum()), "ratio_total": float(ours.sum() / bound.sum()),
-                     "ratio_mean": float(r.mean()), "ratio_min": float(r.min()), "ratio_max": float(r.max()),
+                     "ratio_median": float(np.median(r)), "ratio_min": float(r.min()), "ratio_max": float(r.max()),
+                     "slowed": int(slowed.sum()), "over_goal": int(over.sum()), "over_goal_slowed": int((over & slowed).sum()),
                      "ptp_tui_plan_s": seconds, "toppra_plan_s": toppra_seconds})
-    return rows, float(np.max(np.abs(coarse / bound[:few] - 1.0)))
+    return rows, {"convergence": float(np.max(np.abs(coarse / bound[:few] - 1.0))), "worst": worst_split(*ratios)}
+
+
+def worst_split(bundled: np.ndarray, no_margin: np.ndarray, no_jerk: np.ndarray) -> dict:
+    """The worst segment as bundled, its ratio split into what the margin, the jerk limit and the rest cost."""
+    k = int(np.argmax(bundled))
+    return {"segment": k + 1, "ratio": float(bundled[k]), "margin": float(bundled[k] / no_margin[k]),
+            "jerk_limit": float(no_margin[k] / no_jerk[k]), "rest": float(no_jerk[k])}
 
 
 def main() -> None:
@@ -136,14 +159,18 @@ def main() -> None:
     parser.add_argument("--robots", default=",".join(ROBOTS), help="comma-separated, out of " + ", ".join(ROBOTS))
     parser.add_argument("--json", help="write the table here (default: results/toppra.json)")
     args = parser.parse_args()
-    rows, convergence = [], {}
+    rows, convergence, worst = [], {}, {}
     for name in args.robots.split(","):
-        found, convergence[name] = robot_rows(name, args.segments, args.grid)
+        found, about = robot_rows(name, args.segments, args.grid)
         rows += found
+        convergence[name], worst[name] = about["convergence"], about["worst"]
     columns = {"robot": "", "ptp_tui": "", "segments": "d", "ptp_tui_total_s": ".3f", "toppra_total_s": ".3f",
-               "ratio_total": ".3f", "ratio_mean": ".3f", "ratio_min": ".3f", "ratio_max": ".3f",
-               "ptp_tui_plan_s": ".2f", "toppra_plan_s": ".2f"}
-    extra = {"seed": SEED, "grid": args.grid, "toppra_grid_convergence": convergence}
+               "ratio_total": ".3f", "ratio_median": ".3f", "ratio_min": ".3f", "ratio_max": ".3f", "slowed": "d",
+               "over_goal": "d", "over_goal_slowed": "d", "ptp_tui_plan_s": ".2f", "toppra_plan_s": ".2f"}
+    print("worst segment as bundled: ratio = margin x jerk limit x rest")
+    for name, w in worst.items():
+        print(f"  {name}: segment {w['segment']}: {w['ratio']:.3f} = {w['margin']:.3f} x {w['jerk_limit']:.3f} x {w['rest']:.3f}")
+    extra = {"seed": SEED, "grid": args.grid, "goal": GOAL, "toppra_grid_convergence": convergence, "worst_segment": worst}
     report("toppra", "Torque-limited straight segments: ptp_tui (jerk-limited, torque-safe) / "
            "TOPP-RA (time-optimal, no jerk limit: a lower bound)", rows, columns, extra, args.json)
 
