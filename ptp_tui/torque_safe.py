@@ -33,10 +33,13 @@ PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail by rounding
 CHUNK = 65536  # samples evaluated at once when checking torque
-# Ways of slowing a segment by one number f, as powers of f on its (v, a, j) limits: a time scaling;
-# acceleration and jerk alone (the velocity kept); the acceleration alone (velocity and jerk kept).
-WAYS = ((1, 2, 3), (0, 2, 3), (0, 1, 0))
+# Ways of slowing a segment by one number f: (c, powers) multiplies its (v, a, j) limits by (c f^p_v, f^p_a, f^p_j).
+# A time scaling; acceleration and jerk alone (the velocity kept); and the acceleration alone (the jerk kept) at a
+# few velocity factors c, since friction and Coriolis torques fall with the speed and leave more for accelerating.
+SPEEDS = (1.0, 0.85, 0.7)
+WAYS = ((1.0, (1, 2, 3)), (1.0, (0, 2, 3)), *((c, (0, 1, 0)) for c in SPEEDS))
 RAISE_ORDER = (2, 0, 1)  # jerk, velocity, acceleration: the order `_raise` frees the factors in
+Way = tuple[float, tuple[int, int, int]]
 TORQUE_SHARES = (1.0 - 1e-3, 0.99)  # of rated torque: what candidate segments may use, leaving room between samples
 
 
@@ -78,7 +81,7 @@ def torque_safe(
     failing = torque_use(robot, traj, rated, (RATE, rate)) > 1.0 + TOLERANCE
     if not failing.any():
         return TorqueSafePlan(traj, np.ones((traj.n_segments, 3)), traj.total_time)
-    options = np.stack([_search(robot, traj, limits, failing, powers, rated, precision) for powers in WAYS])
+    options = np.stack([_search(robot, traj, limits, failing, way, rated, precision) for way in WAYS])
     durations = np.stack([_durations(traj, limits, f) for f in options])
     _check_possible(robot, traj, limits, failing & np.isinf(durations).all(axis=0), rated)
     fastest = options[np.argmin(durations, axis=0), np.arange(traj.n_segments)]
@@ -124,7 +127,7 @@ def torque_safe_summary(result: TorqueSafePlan) -> dict[str, Any]:
 
 
 def _search(
-    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, powers: tuple[int, int, int],
+    robot: Robot, traj: Trajectory, limits: SegmentLimits, failing: np.ndarray, way: Way,
     rated: np.ndarray, precision: float,
 ) -> np.ndarray:
     """Bisection on f for every failing segment at once; the (n_segments, 3) factors of the largest passing f.
@@ -134,10 +137,10 @@ def _search(
     to SMALLEST passes gets factors of zero.
     """
     def passes(f: np.ndarray, active: np.ndarray) -> np.ndarray:
-        return _passes(robot, traj, limits, _factors(np.where(active, f, 1.0), powers), rated, active)
+        return _passes(robot, traj, limits, _factors(f, way, active), rated, active)
 
     f = _bisect(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
-    return _factors(np.where(failing, f, 1.0), powers)
+    return _factors(f, way, failing)
 
 
 def _raise(
@@ -204,9 +207,10 @@ def _passes(
     return torque_use(robot, candidate, rated, (), np.flatnonzero(active)) <= 1.0 + TOLERANCE
 
 
-def _factors(f: np.ndarray, powers: tuple[int, int, int]) -> np.ndarray:
-    """Multipliers on v, a, j for slow-down f along one of the WAYS: (f, f^2, f^3) is a time scaling."""
-    return f[:, None] ** np.array(powers, float)
+def _factors(f: np.ndarray, way: Way, slowed: np.ndarray) -> np.ndarray:
+    """Multipliers on v, a, j of the `slowed` segments for slow-down f along one of the WAYS; 1 elsewhere."""
+    speed, powers = way
+    return np.where(slowed[:, None], f[:, None] ** np.array(powers, float) * [speed, 1.0, 1.0], 1.0)
 
 
 def torque_use(
@@ -249,7 +253,7 @@ def _check_possible(
     if not hopeless.any():
         return
     k = int(np.flatnonzero(hopeless)[0])
-    crawl = _replan(traj, limits, np.where(hopeless[:, None], _factors(np.full(traj.n_segments, SMALLEST), WAYS[0]), 1.0))
+    crawl = _replan(traj, limits, _factors(np.full(traj.n_segments, SMALLEST), WAYS[0], hopeless))
     t = check_times(crawl, ())
     t = t[crawl.segment_at(t) == k]
     use = np.abs(joint_torques(robot, crawl.evaluate(t))) / rated
