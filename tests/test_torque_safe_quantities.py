@@ -5,13 +5,18 @@ every result stays within its limits and rated torque."""
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pinocchio as pin
+import polars as pl
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+
+from conftest import ROOT
 
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, plan
@@ -19,6 +24,7 @@ from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import torque_safe
 from ptp_tui.verify import verify
 
+README = ROOT / "README.md"
 EXAMPLES = max(8, int(os.environ.get("PTP_EXAMPLES", "60")) // 5)  # each example bisects many re-plans
 DENSE = 2001  # samples of one segment for the independent torque check
 ACCELERATING = np.array([[0.0, 1.5, -1.5, 0.0, 0.0, 0.0], [1.0, 1.0, -1.0, 1.0, 1.0, 1.0]])  # over in its acceleration
@@ -106,3 +112,15 @@ def test_a_slowed_segment_is_near_the_fastest_a_grid_of_factors_finds(puma):
             scaled = SegmentLimits(limits.velocity * fv, limits.acceleration * low, limits.jerk * fj)
             best = min(best, plan(ACCELERATING, scaled, puma.joint_names).total_time)
     assert result.trajectory.total_time <= best * 1.005
+
+
+def test_the_readme_example_as_a_real_process(tmp_path):
+    wp = tmp_path / "puma.csv"
+    wp.write_text("j1,j2,j3,j4,j5,j6\n0,1.5,-1.5,0,0,0\n1,1,-1,1,1,1\n0,0.5,-0.5,0,0,0\n")
+    out = tmp_path / "out"
+    done = subprocess.run([sys.executable, "-m", "ptp_tui", "plan", "puma.csv", "-r", "puma560", "--torque-safe",
+                           "-o", str(out)], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    line = next(ln for ln in done.stdout.splitlines() if ln.startswith("torque-safe:"))
+    assert line in README.read_text(encoding="utf-8")  # the README shows what it prints
+    assert pl.read_parquet(out / "verify.parquet")["passed"].all()
