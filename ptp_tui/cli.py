@@ -274,8 +274,10 @@ def plan(
 
 def refuse_own_output(waypoints: Path, out: Path) -> None:
     """An input is never an output: refuse a waypoint file that is one of the tables --out would replace."""
+    from ptp_tui.dataset import plan_paths
+
     real = os.path.realpath  # unlike Path.resolve, names a symlink loop without raising: the reader reports it
-    if any(real(waypoints) == real(out / f"{t}.parquet") for t in ("segments", "samples", "verify")):
+    if any(real(waypoints) == real(path) for path in plan_paths(out).values()):
         raise PtpError(f"{waypoints}: is an output of --out {out}; an input is never overwritten, give another --out")
 
 
@@ -372,7 +374,7 @@ def verify_command(
 
         for r in results:
             typer.echo((format_verdict if brief else format_report)(r.report, r.source), nl=False)
-            typer.echo(format_samples(r.sample_error, r.sample_time, f"samples{r.part}.parquet"), nl=False)
+            typer.echo(format_samples(r.sample_error, r.sample_time, str(r.samples.relative_to(out_dir))), nl=False)
     passed = sum(r.ok for r in results)
     if not as_json and len(results) > 1:
         typer.echo(f"{len(results)} trajectories: {passed} passed, {len(results) - passed} failed")
@@ -384,7 +386,7 @@ def verify_command(
         fail(f"{r.source} ({r.method}): verification failed: {format_violation(worst)}", 1)
     for r in results:
         if not r.samples_ok:
-            fail(f"{out_dir / f'samples{r.part}.parquet'}: {r.source} ({r.method}) is not the trajectory of its segments", 1)
+            fail(f"{r.samples}: {r.source} ({r.method}) is not the trajectory of its segments", 1)
 
 
 @app.command()

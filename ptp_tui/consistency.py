@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from ptp_tui.dataset import HASH_KEY, RUNS, batch_parts, companion, source_paths, wanted_tables
 from ptp_tui.errors import PtpError
 from ptp_tui.results import SAMPLE_SCHEMA, VERIFY_SCHEMA
 
@@ -111,13 +112,11 @@ def read_verify(path: Path) -> pl.DataFrame:
 def check_runs(out_dir: Path) -> None:
     """runs.parquet (a batch folder) against the parts: every input it lists as done has its parts there,
     planned from the content hash it records; and no samples or verify part lacks its segments part."""
-    from ptp_tui.dataset import HASH_KEY, part_name, table_paths
-
-    for orphan in [*out_dir.glob("samples-*.parquet"), *out_dir.glob("verify-*.parquet")]:
-        segments = out_dir / f"segments-{orphan.stem.split('-', 1)[1]}.parquet"
+    for orphan in [p for p in batch_parts(out_dir) if not p.name.startswith("segments-")]:
+        segments = companion(orphan, "segments")
         if not segments.is_file():
             raise PtpError(f"{orphan}: no {segments.name} beside it (its input's segments are gone); plan it again")
-    path = out_dir / "runs.parquet"
+    path = out_dir / RUNS
     if not path.is_file():
         return
     try:
@@ -127,8 +126,8 @@ def check_runs(out_dir: Path) -> None:
     check_columns(runs, {c: runs.schema.get(c) for c in ("source", "method", "status", "content_hash")}, path)
     done = runs.filter(pl.col("status").is_in(["ok", "skipped"]))
     for row in done.iter_rows(named=True):
-        paths = table_paths(out_dir, part_name(row["source"]))
-        wanted = {"segments"} | ({"samples"} if (row.get("rate") or 0) > 0 else set()) | ({"verify"} if row.get("verify") else set())
+        paths = source_paths(out_dir, row["source"])
+        wanted = wanted_tables(row.get("rate"), row.get("verify"))
         for table in [t for t in ("segments", "samples", "verify") if t in wanted]:
             if not paths[table].is_file():
                 raise PtpError(

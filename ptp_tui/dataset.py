@@ -1,7 +1,16 @@
-"""The output folder's layout: which file holds which table, and the marks a batch part carries.
+"""The output folder's layout: which file holds which table, how a batch names its parts, and how a
+reader finds them.
 
-One place knows the file names, so `ptp plan --out`, `ptp batch`, `ptp verify`, the exports and
-the TUI read and write the same folder the same way.
+One place knows the file names, so `ptp plan --out`, `ptp batch`, `ptp verify`, the exports, the
+consistency checks and the TUI write and find the same files the same way:
+
+    segments<part>.parquet   the segments (results.SEGMENT_SCHEMA); the part is empty for `ptp plan --out`
+    samples<part>.parquet    beside it, at a positive rate (results.SAMPLE_SCHEMA)
+    verify<part>.parquet     beside it, when verified (results.VERIFY_SCHEMA)
+    runs.parquet             a batch folder's runs (results.RUNS_SCHEMA)
+    .lock                    held by a running batch
+
+A reader takes every segments*.parquet under a folder, in subfolders too, with its companions beside it.
 """
 
 from __future__ import annotations
@@ -12,10 +21,17 @@ from pathlib import Path
 
 # Per-input tables, in the order they are written: segments last, as the mark of a finished input.
 TABLES = ("samples", "verify", "segments")
+PATTERN = "segments*.parquet"
+RUNS = "runs.parquet"
+LOCK = ".lock"
 HASH_KEY = "ptp_content_hash"  # parquet metadata of a segments part: what it was planned from
 RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: its runs rows, as JSON
 SIZES_KEY = "ptp_part_sizes"  # parquet metadata of a segments part: the byte size of the input's other parts
-LOCK = ".lock"
+
+
+def plan_paths(out: Path) -> dict[str, Path]:
+    """The files `ptp plan --out` (and the TUI's write) puts in `out`, by table."""
+    return {table: Path(out) / f"{table}.parquet" for table in TABLES}
 
 
 def part_name(source: str) -> str:
@@ -27,3 +43,34 @@ def part_name(source: str) -> str:
 def table_paths(output: Path, part: str) -> dict[str, Path]:
     """Where an input's part of each table goes: `<table>-<part>.parquet` in the output folder."""
     return {table: output / f"{table}-{part}.parquet" for table in TABLES}
+
+
+def source_paths(output: Path, source: str) -> dict[str, Path]:
+    """The part files of a batch folder that hold `source`'s rows, by table."""
+    return table_paths(output, part_name(source))
+
+
+def wanted_tables(rate: float | None, verify: bool | None) -> set[str]:
+    """The tables a batch writes for every input: segments, samples at a positive rate, verify if on."""
+    return {"segments"} | ({"samples"} if (rate or 0) > 0 else set()) | ({"verify"} if verify else set())
+
+
+def companion(path: Path, table: str) -> Path:
+    """The file of another table beside a table's file, of the same part (samples-a.parquet -> segments-a.parquet)."""
+    own = next(t for t in TABLES if path.name.startswith(t))
+    return path.with_name(table + path.name.removeprefix(own))
+
+
+def segment_files(folder: Path) -> list[Path]:
+    """Every segments*.parquet under `folder`, subfolders included, sorted (the one rule every reader uses)."""
+    return sorted(p for p in Path(folder).rglob(PATTERN) if p.is_file())
+
+
+def batch_parts(output: Path) -> list[Path]:
+    """Every part file of a batch folder, table by table in TABLES order."""
+    return [path for table in TABLES for path in sorted(output.glob(f"{table}-*.parquet"))]
+
+
+def part_of(path: Path) -> str:
+    """The part of a batch part file's name: `segments-<part>.parquet` -> `<part>`."""
+    return path.name.split("-", 1)[1].removesuffix(".parquet")

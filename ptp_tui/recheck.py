@@ -1,8 +1,7 @@
 """Re-verify written results without re-planning (`ptp verify OUT_DIR`).
 
-A results folder holds `segments<part>.parquet` files (the part is empty for `ptp plan
---out`, `-<input>` for each input of `ptp batch`), each with `samples<part>.parquet` and
-`verify<part>.parquet` beside it. Each (source, method) trajectory is rebuilt exactly from
+A results folder holds `segments<part>.parquet` files, in subfolders too, each with its
+`samples<part>.parquet` and `verify<part>.parquet` beside it (dataset.py). Each (source, method) trajectory is rebuilt exactly from
 its segments, its robot loaded from the run parameters recorded there (or the one
 given), and verified at its own samples' times as well as densely. Where samples exist,
 their values must also be the trajectory's at those times, so the samples a user reads
@@ -22,6 +21,7 @@ import polars as pl
 from ptp_tui.consistency import (
     check_columns, check_owned, check_runs, check_samples, check_verify, read_parquet, read_samples, read_verify,
 )
+from ptp_tui.dataset import companion, segment_files
 from ptp_tui.errors import PtpError
 from ptp_tui.motion import Motion
 from ptp_tui.results import trajectory_from_segments
@@ -36,7 +36,7 @@ STATE_COLUMNS = ("q", "qd", "qdd", "qddd")
 class Recheck:
     """The verification of one written trajectory, and how far its written samples are from it."""
 
-    part: str  # the file name part after "segments" and before ".parquet"
+    segments: Path  # the segments file it was read from
     source: str
     method: str
     robot: Robot
@@ -45,6 +45,11 @@ class Recheck:
     report: VerifyReport
     sample_error: float | None  # largest |written - evaluated| / (1 + |evaluated|) over q..qddd; None without samples
     sample_time: float | None  # where it is
+
+    @property
+    def samples(self) -> Path:
+        """The samples file beside its segments file (there or not)."""
+        return companion(self.segments, "samples")
 
     @property
     def samples_ok(self) -> bool:
@@ -57,20 +62,20 @@ class Recheck:
 
 def recheck(out_dir: Path, robot: str | None = None) -> list[Recheck]:
     """Verify every trajectory written in `out_dir`; `robot` (name or folder) overrides the recorded one."""
-    files = sorted(out_dir.glob("segments*.parquet"))
+    files = segment_files(out_dir)
     if not files:
         raise PtpError(f"{out_dir}: no segments*.parquet; `ptp verify` reads a folder `ptp plan --out` or `ptp batch` wrote")
-    check_runs(out_dir)
+    for folder in sorted({f.parent for f in files}):
+        check_runs(folder)
     robots: dict[tuple, Robot] = {}
-    return [r for f in files for r in _recheck_part(out_dir, f.name[len("segments"):-len(".parquet")], robot, robots)]
+    return [r for f in files for r in _recheck_part(out_dir, f, robot, robots)]
 
 
-def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tuple, Robot]) -> list[Recheck]:
+def _recheck_part(out_dir: Path, segments_path: Path, robot: str | None, robots: dict[tuple, Robot]) -> list[Recheck]:
     """The trajectories of one segments part, with the samples and verification of the same part, each
     checked complete and of exactly these trajectories."""
-    segments_path = out_dir / f"segments{part}.parquet"
     segments = read_parquet(segments_path)
-    samples_path, verify_path = out_dir / f"samples{part}.parquet", out_dir / f"verify{part}.parquet"
+    samples_path, verify_path = companion(segments_path, "samples"), companion(segments_path, "verify")
     samples = read_samples(samples_path) if samples_path.is_file() else None
     verified = read_verify(verify_path) if verify_path.is_file() else None
     check_columns(segments, {"source": pl.String, "method": pl.String}, segments_path)
@@ -91,7 +96,7 @@ def _recheck_part(out_dir: Path, part: str, robot: str | None, robots: dict[tupl
         config = run.get("config") if not bot.has_dynamics else None
         report = verify_plan(bot, traj, config, accel, times=times)
         error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
-        results.append(Recheck(part, source, method, bot, config, accel, report, error, when))
+        results.append(Recheck(segments_path, source, method, bot, config, accel, report, error, when))
     return results
 
 

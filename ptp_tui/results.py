@@ -17,6 +17,7 @@ import polars as pl
 
 from ptp_tui.atomic import replace_all, write_reason
 from ptp_tui.continuous import ContinuousTrajectory, Motions
+from ptp_tui.dataset import companion, plan_paths
 from ptp_tui.errors import PtpError, WriteError
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, Trajectory
@@ -394,28 +395,29 @@ def write_plan(
     run that this one lacks is removed)."""
     if out.exists() and not out.is_dir():
         raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
+    paths = plan_paths(out)
     frames = {  # all built before any is written, so an error here writes nothing
-        "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
-        "samples.parquet": pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
-        "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
+        paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs]),
+        paths["samples"]: pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
+        paths["verify"]: pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise WriteError(f"cannot write results: {out}: {write_reason(exc)}") from None
-    write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
-    for name, frame in frames.items():
+    write_all_atomic({path: frame for path, frame in frames.items() if frame is not None})
+    for path, frame in frames.items():
         if frame is None:
-            (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+            path.unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
-    """Write the reports of `ptp verify` as OUT_DIR/verify<part>.parquet, beside each segments<part>.parquet."""
-    parts: dict[str, list] = {}
+    """Write the reports of `ptp verify` as verify<part>.parquet, beside each segments<part>.parquet of `out_dir`."""
+    parts: dict[Path, list] = {}
     for r in results:
-        parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
-    for part, frames in parts.items():
-        write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
+        parts.setdefault(r.segments, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
+    for segments, frames in parts.items():
+        write_atomic(pl.concat(frames), companion(segments, "verify"))
 
 
 # Batch runs (`ptp batch`, batch/): one row per input and method of a job's latest run.

@@ -10,18 +10,13 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from ptp_tui.batch.job import Batch, Input, Job
+from ptp_tui.batch.job import Batch, Input
 from ptp_tui.batch.outcome import Outcome, stamp
-from ptp_tui.dataset import HASH_KEY, RUNS_KEY, SIZES_KEY, TABLES, part_name, table_paths
+from ptp_tui.dataset import HASH_KEY, RUNS, RUNS_KEY, SIZES_KEY, batch_parts, part_of, source_paths, table_paths, wanted_tables
 
 def content_key(fingerprint: str, data: bytes) -> str:
     """The content hash of one input: its bytes plus the job's fingerprint."""
     return hashlib.sha256(fingerprint.encode() + hashlib.sha256(data).digest()).hexdigest()
-
-
-def wanted_tables(job: Job) -> set[str]:
-    """The tables a job writes for every input: segments, samples at a positive rate, verify if on."""
-    return {"segments"} | ({"samples"} if job.rate > 0 else set()) | ({"verify"} if job.verify else set())
 
 
 def skipped(batch: Batch, item: Input) -> Outcome | None:
@@ -30,7 +25,7 @@ def skipped(batch: Batch, item: Input) -> Outcome | None:
         key = content_key(batch.fingerprint, item.path.read_bytes())
     except OSError:
         return None  # planning it records the error
-    done = finished_rows(table_paths(batch.job.output, item.part), key, wanted_tables(batch.job))
+    done = finished_rows(table_paths(batch.job.output, item.part), key, wanted_tables(batch.job.rate, batch.job.verify))
     return None if done is None else Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
 
 
@@ -82,7 +77,7 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
         "degrees": job.degrees, "torque_safe": job.torque_safe,
     }
     rows = runs_frame([{**row, **params} for o in outcomes for row in o.rows])
-    write_atomic(pl.concat([rows, earlier_runs(batch, rows.schema)]), job.output / "runs.parquet")
+    write_atomic(pl.concat([rows, earlier_runs(batch, rows.schema)]), job.output / RUNS)
 
 
 def earlier_runs(batch: Batch, schema: Any) -> Any:
@@ -90,7 +85,7 @@ def earlier_runs(batch: Batch, schema: Any) -> Any:
     there (empty if there is none, or it is not a runs table)."""
     import polars as pl
 
-    path = batch.job.output / "runs.parquet"
+    path = batch.job.output / RUNS
     mine = [item.source for item in batch.inputs]
     try:
         old = pl.read_parquet(path).select(list(schema)).cast(dict(schema)) if path.is_file() else None
@@ -104,7 +99,7 @@ def earlier_runs(batch: Batch, schema: Any) -> Any:
 
 def there(batch: Batch, source: str | None) -> bool:
     """Whether a source's segments part is in the output folder."""
-    return source is not None and (batch.job.output / f"segments-{part_name(source)}.parquet").is_file()
+    return source is not None and source_paths(batch.job.output, source)["segments"].is_file()
 
 
 def remove_temporaries(output: Path) -> None:
@@ -116,10 +111,7 @@ def remove_temporaries(output: Path) -> None:
 def stray_parts(batch: Batch) -> list[Path]:
     """The part files of sources not among the job's inputs: another job's, or of inputs that are gone."""
     keep = {item.part for item in batch.inputs}
-    return [
-        path for table in TABLES for path in sorted(batch.job.output.glob(f"{table}-*.parquet"))
-        if path.stem.removeprefix(f"{table}-") not in keep
-    ]
+    return [path for path in batch_parts(batch.job.output) if part_of(path) not in keep]
 
 
 def remove_parts(paths: list[Path], log: Callable[[str], None]) -> tuple[str, ...]:

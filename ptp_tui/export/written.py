@@ -7,6 +7,7 @@ from pathlib import Path
 
 
 from ptp_tui.continuous import ContinuousTrajectory
+from ptp_tui.dataset import segment_files
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.consistency import read_parquet
@@ -30,7 +31,7 @@ def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
     `robot`, a name or folder, where given)."""
     if not out_dir.is_dir():
         raise PtpError(f"{out_dir}: no such folder; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
-    files = sorted(out_dir.glob("segments*.parquet"))
+    files = segment_files(out_dir)
     if not files:
         raise PtpError(f"{out_dir}: no segments*.parquet; give a folder `ptp plan --out`, `ptp batch` or the TUI wrote")
     robots: dict[tuple, Robot] = {}
@@ -45,7 +46,7 @@ def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
 
 def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple, Robot]) -> list[Written]:
     """The trajectories of one segments part, each named for its input (batch part or file stem) and method."""
-    part = path.name[len("segments-"):-len(".parquet")]
+    part = path.name[len("segments-"):-len(".parquet")]  # empty for `ptp plan --out`
     return [
         Written(f"{part or Path(source).stem}.{method}", source, method, traj, bot)
         for source, method, _, bot, traj in part_trajectories(out_dir, path, read_parquet(path), robot, robots)

@@ -1,8 +1,7 @@
 """Written results for the TUI: every segments*.parquet under a folder, read back as exact trajectories.
 
-This is the one place that knows the output layout (`ptp plan --out` writes one
-segments.parquet; a batch folder holds one segments part per input and a runs.parquet
-listing them), so a layout change is made here only. A batch is listed from its
+The files are found and named by dataset.py (`ptp plan --out` writes one segments.parquet;
+a batch folder holds segments parts and a runs.parquet listing them). A batch is listed from its
 runs.parquet alone and each trajectory is read when it is first shown: a folder of
 10,000 inputs opens at once.
 """
@@ -13,12 +12,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ptp_tui import dataset
+from ptp_tui.dataset import PATTERN, RUNS, source_paths
 from ptp_tui.errors import PtpError
 from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.planner import Trajectory
 
-PATTERN = "segments*.parquet"
-RUNS = "runs.parquet"
 EXTRA_COLUMNS = ("blend", "tolerance", "torque_safe")  # what runs.parquet adds to the segments' RUN_COLUMNS
 
 
@@ -53,7 +52,7 @@ def segment_files(folder: Path) -> list[Path]:
         return [folder]
     if not folder.is_dir():
         raise PtpError(f"{folder}: no such results folder")
-    files = sorted(p for p in folder.rglob(PATTERN) if p.is_file())
+    files = dataset.segment_files(folder)
     if not files:
         raise PtpError(f"{folder}: no {PATTERN} under it; write results with `ptp plan ... --out {folder}`")
     return files
@@ -92,7 +91,6 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     others it lists whose part is missing."""
     import polars as pl
 
-    from ptp_tui.dataset import part_name
     from ptp_tui.results import RUN_COLUMNS
 
     try:
@@ -105,7 +103,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     keys = [c for c in (*RUN_COLUMNS, *EXTRA_COLUMNS) if c in frame.columns]
     out, missing = [], 0
     for row in frame.filter(pl.col("status") == "ok").iter_rows(named=True):
-        file = runs.parent / f"segments-{part_name(row['source'])}.parquet"
+        file = source_paths(runs.parent, row["source"])["segments"]
         if file not in files:
             missing += 1
             continue

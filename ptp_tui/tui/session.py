@@ -273,6 +273,7 @@ class Session:
     def save(self, index: int, folder: str | Path, rate: float = 1000.0) -> Path:
         """Write run `index` as segments.parquet, samples.parquet at `rate` Hz and, with its robot known,
         verify.parquet into `folder`."""
+        from ptp_tui.dataset import plan_paths
         from ptp_tui.results import write_plan
 
         run = self.runs[index]
@@ -281,7 +282,7 @@ class Session:
             raise PtpError(f"{folder}: exists and is not a folder; choose a folder to save into")
         reports = [run.verification] if run.verification else None
         write_plan([run.trajectory], folder, rate, run.source, run.parameters(), reports, run.robot)
-        return folder / "segments.parquet"
+        return plan_paths(folder)["segments"]
 
 
 def replan(
