@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from ptp_tui.dataset import HASH_KEY, RUNS, batch_parts, companion, source_paths, wanted_tables
+from ptp_tui.dataset import HASH_KEY, RUNS, batch_parts, companion, read_json_key, source_paths, wanted_tables
 from ptp_tui.errors import PtpError
 from ptp_tui.results import SAMPLE_SCHEMA, VERIFY_SCHEMA
 
@@ -110,8 +110,8 @@ def read_verify(path: Path) -> pl.DataFrame:
 
 
 def check_runs(out_dir: Path) -> None:
-    """runs.parquet (a batch folder) against the parts: every input it lists as done has its parts there,
-    planned from the content hash it records; and no samples or verify part lacks its segments part."""
+    """runs.parquet (a batch folder) against the parts: every input it lists as done is held by each part it
+    needs, planned from the content hash it records; and no samples or verify part lacks its segments part."""
     for orphan in [p for p in batch_parts(out_dir) if not p.name.startswith("segments-")]:
         segments = companion(orphan, "segments")
         if not segments.is_file():
@@ -125,22 +125,22 @@ def check_runs(out_dir: Path) -> None:
         raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
     check_columns(runs, {c: runs.schema.get(c) for c in ("source", "method", "status", "content_hash")}, path)
     done = runs.filter(pl.col("status").is_in(["ok", "skipped"]))
+    holding: dict[Path, dict[str, str] | None] = {}
     for row in done.iter_rows(named=True):
         paths = source_paths(out_dir, row["source"])
         wanted = wanted_tables(row.get("rate"), row.get("verify"))
         for table in [t for t in ("segments", "samples", "verify") if t in wanted]:
-            if not paths[table].is_file():
+            if paths[table] not in holding:
+                holding[paths[table]] = read_json_key(paths[table], HASH_KEY) if paths[table].is_file() else None
+            hashes = holding[paths[table]]
+            if hashes is None or row["source"] not in hashes:
+                what = "is missing" if not paths[table].is_file() else "does not hold it" if hashes else "cannot be read"
                 raise PtpError(
                     f"{path}: lists {row['source']} ({row['method']}) as {row['status']}, but its {table} part "
-                    f"{paths[table].name} is missing; plan it again"
+                    f"{paths[table].name} {what}; plan it again"
                 )
-        try:
-            stored = pl.read_parquet_metadata(paths["segments"]).get(HASH_KEY)
-        except (OSError, pl.exceptions.PolarsError) as exc:
-            raise PtpError(f"{paths['segments']}: cannot read as parquet: {exc}") from None
-        if stored != row["content_hash"]:
-            raise PtpError(
-                f"{path}: lists {row['source']} ({row['method']}) as planned from {str(row['content_hash'])[:12]}, "
-                f"but {paths['segments'].name} is from {str(stored)[:12]}; plan it again"
-            )
-
+            if hashes[row["source"]] != row["content_hash"]:
+                raise PtpError(
+                    f"{path}: lists {row['source']} ({row['method']}) as planned from {str(row['content_hash'])[:12]}, "
+                    f"but {paths[table].name} holds it from {str(hashes[row['source']])[:12]}; plan it again"
+                )

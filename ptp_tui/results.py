@@ -352,24 +352,19 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
 
 
 def write_all_atomic(
-    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None, sizes_key: str | None = None,
-    before_rename: Callable[[], None] = lambda: None,
+    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None,
+    before_rename: Callable[[], None] = lambda: None, own: dict[Path, dict[str, str]] | None = None,
 ) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
     before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix.
 
-    With `sizes_key`, the last file's metadata also records the byte size of each earlier one (JSON by file
-    name), so a reader can tell its companions are whole. `before_rename` runs once all are written (a
-    worker checks there that it may still write). Every file carries the project version and its columns'
-    units in its metadata, beside `metadata`. Any write error is a WriteError naming the file."""
-    sizes: dict[str, int] = {}
-    last = Path(list(frames)[-1]) if frames else None
-
+    `before_rename` runs once all are written (a worker checks there that it may still write). Every file
+    carries the project version and its columns' units in its metadata, beside `metadata` and its `own`
+    entries (by path). Any write error is a WriteError naming the file."""
     def writer(path: Path, frame: pl.DataFrame) -> Callable[[Path], None]:
         def write(tmp: Path) -> None:
-            extra = {sizes_key: json.dumps(sizes)} if sizes_key and path == last else {}
-            frame.write_parquet(tmp, metadata={**table_metadata(frame), **(metadata or {}), **extra}, **PARQUET_OPTIONS)
-            sizes[path.name] = tmp.stat().st_size
+            extra = {**table_metadata(frame), **(metadata or {}), **(own or {}).get(path, {})}
+            frame.write_parquet(tmp, metadata=extra, **PARQUET_OPTIONS)
         return write
 
     replace_all({Path(p): writer(Path(p), f) for p, f in frames.items()}, before_rename, (OSError, pl.exceptions.PolarsError))

@@ -43,6 +43,13 @@ def write_inputs(folder: Path, names: list[str], seed: int = 0, rows: tuple[int,
         np.savetxt(folder / name, q, delimiter=",", header=HEADER, comments="", fmt="%.6f")
 
 
+def held_sources(out: Path) -> set[str]:
+    """The inputs whose segments a batch folder holds, as its parts' metadata lists them (the whole inputs)."""
+    from ptp_tui.dataset import held
+
+    return {source for path in out.glob("segments-*.parquet") for source in held(path)}
+
+
 def digests(folder: Path) -> dict[str, bytes]:
     """Every file of a folder (no dot-files) with its bytes."""
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if not p.name.startswith(".")}

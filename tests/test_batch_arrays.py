@@ -49,7 +49,7 @@ def test_planned_together_the_segments_are_those_of_each_input_alone(tmp_path, w
         positions = read_waypoints(path, robot.joint_names, robot.position_limits).positions
         source = str(path)
         item = next(i for i in batch.inputs if i.path == path)
-        written = pl.read_parquet(batch.job.output / f"segments-{item.part}.parquet")
+        written = pl.read_parquet(batch.job.output / f"segments-{item.part}.parquet").filter(pl.col("source") == item.source)
         alone = pl.concat([segments_frame(plan_robot(robot, positions, m, "C"), written["source"][0], batch.run)
                            for m in ("proposed", "reference")])
         assert written.equals(alone), source

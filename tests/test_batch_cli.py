@@ -13,6 +13,7 @@ import polars as pl
 import pytest
 from typer.testing import CliRunner
 
+from cron import held_sources
 from terminal import on_a_pty
 from ptp_tui.cli import app
 
@@ -55,9 +56,9 @@ def statuses(out: Path) -> dict[str, str]:
 
 
 def wait_for_parts(out: Path, n: int, proc: subprocess.Popen, timeout: float = 120.0) -> None:
-    """Poll until `n` segments parts exist (the run is under way, with its lock held)."""
+    """Poll until `n` inputs are written (the run is under way, with its lock held)."""
     deadline = time.monotonic() + timeout
-    while len(list(out.glob("segments-*.parquet"))) < n:
+    while len(held_sources(out)) < n:
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline, "the run wrote no parts"
         time.sleep(0.005)
@@ -108,7 +109,7 @@ def test_sigkill_part_way_leaves_only_whole_files_and_the_next_run_finishes(tmp_
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     files = sorted(out.glob("*.parquet"))
-    done = {p.name.removeprefix("segments-") for p in files if p.name.startswith("segments-")}
+    done = held_sources(out)
     assert len(done) < n, "the kill landed after the run"
     for path in files:
         pl.read_parquet(path)  # every parquet file present reads back whole
@@ -195,7 +196,7 @@ def test_direct_files_with_defaults(tmp_path, monkeypatch):
     result = runner.invoke(app, ["batch", "inputs/wp_000.csv", "inputs/wp_001.csv", "-r", "paper6", "--no-verify"])
     assert result.exit_code == 0, result.output
     out = tmp_path / "out" / "batch"
-    assert len(list(out.glob("segments-*.parquet"))) == 2
+    assert held_sources(out) == {"inputs/wp_000.csv", "inputs/wp_001.csv"}
     assert not list(out.glob("samples*.parquet")) and not list(out.glob("verify*.parquet"))  # rate 0, no verify
     runs = pl.read_parquet(out / "runs.parquet")
     assert runs["source"].to_list() == ["inputs/wp_000.csv", "inputs/wp_001.csv"]

@@ -11,7 +11,7 @@ from pathlib import Path
 import polars as pl
 import pytest
 
-from cron import CRON_ENV, cron, cron_args, write_inputs
+from cron import CRON_ENV, cron, cron_args, digests, held_sources, write_inputs
 from terminal import on_a_pty
 from ptp_tui.batch.job import direct_job, prepare
 from ptp_tui.batch.local import run_batch
@@ -159,10 +159,10 @@ def test_ctrl_c_cancels_the_clusters_tasks_and_exits_130(tmp_path):
     wait_gone(proc.pid)
     wait_all_gone(workers)
     out = tmp_path / "out"
-    written = sorted(out.glob("segments-*.parquet"))
-    assert len(written) < 80, "the queued tasks were planned after Ctrl-C"
+    assert len(held_sources(out)) < 80, "the queued tasks were planned after Ctrl-C"
+    written = digests(out)
     time.sleep(1.0)
-    assert sorted(out.glob("segments-*.parquet")) == written  # no task of the cluster still runs
+    assert digests(out) == written  # no task of the cluster still runs
     assert not list(out.glob(".*.tmp"))
     for table in out.glob("*.parquet"):
         pl.read_parquet(table)

@@ -10,6 +10,7 @@ import polars as pl
 import pytest
 
 from cron import cron, digests, one_error_line, write_inputs
+from ptp_tui.dataset import part_name, source_paths
 from ptp_tui.errors import WriteError
 from ptp_tui.batch.job import direct_job, prepare
 from ptp_tui.batch.local import run_batch
@@ -26,7 +27,7 @@ def test_two_ad_hoc_batches_into_one_folder_keep_both(tmp_path):
     assert cron("batch", "a*.csv", *BATCH, cwd=tmp_path).returncode == 0
     second = cron("batch", "b*.csv", *BATCH, cwd=tmp_path)
     assert second.returncode == 0, second.stderr
-    assert "kept 6 part file(s) of sources not in this job (--prune removes them)" in second.stdout
+    assert "kept the rows of 2 source(s) not in this job (--prune removes them)" in second.stdout
     assert sources(tmp_path / "out") == {"a1.csv", "a2.csv", "b1.csv"}
     runs = pl.read_parquet(tmp_path / "out" / "runs.parquet")
     assert sorted(set(runs["source"])) == ["a1.csv", "a2.csv", "b1.csv"] and runs.height == 6
@@ -38,9 +39,9 @@ def test_prune_lists_what_it_removes_then_removes_only_that(tmp_path):
     cron("batch", "a*.csv", *BATCH, cwd=tmp_path)
     pruned = cron("batch", "b*.csv", *BATCH, "--prune", cwd=tmp_path)
     assert pruned.returncode == 0, pruned.stderr
-    removing = [line.split()[-1] for line in pruned.stderr.splitlines() if " removing " in line]
-    assert len(removing) == 3 and all("/out/" in p and "a1-" in p for p in removing)
-    assert "removed 3 part file(s)" in pruned.stdout
+    removing = [line for line in pruned.stderr.splitlines() if " removing " in line]
+    assert len(removing) == 1 and f" removing a1.csv from {tmp_path / 'out'}/*-{part_name('a1.csv')}.parquet" in removing[0]
+    assert "removed the rows of 1 source(s) not in the job (--prune)" in pruned.stdout
     assert sources(tmp_path / "out") == {"b1.csv"}
     assert set(pl.read_parquet(tmp_path / "out" / "runs.parquet")["source"]) == {"b1.csv"}
 
@@ -89,7 +90,7 @@ def test_a_full_disk_during_a_replan_keeps_the_earlier_complete_results(tmp_path
     before = digests(tmp_path / "out")
     proc = cron("batch", "a*.csv", *BATCH, "--force", cwd=tmp_path, prefix=FULL_DISK)
     line = one_error_line(proc, 1, "cannot write results: ")
-    assert line.endswith("a1-" + line.split("a1-")[1]) and line.endswith(".parquet: No space left on device")
+    assert line.endswith(f"/out/segments-{part_name('a1.csv')}.parquet: No space left on device"), line
     assert "ok      a2.csv" not in proc.stderr  # the batch stopped at the first write error
     assert digests(tmp_path / "out") == before
     assert not list((tmp_path / "out").glob(".*.tmp"))
@@ -117,7 +118,7 @@ def test_a_write_error_from_the_library_stops_the_batch_in_process(tmp_path, mon
 
     monkeypatch.setattr(pl.DataFrame, "write_parquet", full)
     job = direct_job([str(tmp_path / "*.csv")], "paper6", tmp_path / "out", "C", None, "paper", 0.0, False, False)
-    with pytest.raises(WriteError, match=r"cannot write results: .*/out/\.?segments-a1-.*No space left on device"):
+    with pytest.raises(WriteError, match=r"cannot write results: .*/out/segments-[0-9a-f]{2}\.parquet: No space left on device"):
         run_batch(prepare(job))
 
 
@@ -133,10 +134,10 @@ def test_a_damaged_part_of_a_skipped_input_is_planned_again(tmp_path):
     write_inputs(tmp_path, ["a1.csv", "a2.csv"])
     cron("batch", "a*.csv", *BATCH, cwd=tmp_path)
     out = tmp_path / "out"
-    (samples,) = out.glob("samples-a1-*.parquet")
+    samples = source_paths(out, "a1.csv")["samples"]
     good = pl.read_parquet(samples)
     samples.write_bytes(samples.read_bytes()[:-100])  # cut short: no footer
-    (verify,) = out.glob("verify-a2-*.parquet")
+    verify = source_paths(out, "a2.csv")["verify"]
     pl.read_parquet(verify).head(3).write_parquet(verify)  # whole, but not the part that was written
     proc = cron("batch", "a*.csv", *BATCH, "--json", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr

@@ -12,7 +12,7 @@ from pathlib import Path
 import polars as pl
 import pytest
 
-from cron import CRON_ENV, cron, cron_args, write_inputs
+from cron import CRON_ENV, cron, cron_args, held_sources, write_inputs
 
 FAST = ("-r", "paper6", "-c", "C", "--no-verify", "--workers", "2")
 
@@ -54,7 +54,7 @@ def snapshot(out: Path) -> dict[str, tuple[int, int]]:
 
 def wait_for_parts(out: Path, n: int, proc: subprocess.Popen) -> None:
     deadline = time.monotonic() + 120
-    while len(list(out.glob("segments-*.parquet"))) < n:
+    while len(held_sources(out)) < n:
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline
         time.sleep(0.01)
@@ -78,7 +78,7 @@ def test_sigterm_and_sighup_stop_a_batch_like_ctrl_c(tmp_path, signum, code):
     assert f"stopped by {signal.Signals(signum).name}" in stderr and "Traceback" not in stderr
     wait_gone(proc.pid)
     out = tmp_path / "out"
-    assert len(list(out.glob("segments-*.parquet"))) < 120, "queued inputs were planned after the signal"
+    assert len(held_sources(out)) < 120, "queued inputs were planned after the signal"
     assert not list(out.glob(".*.tmp"))
     for table in out.glob("*.parquet"):
         pl.read_parquet(table)

@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 from conftest import ROOT, TABLE6
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app
+from ptp_tui.dataset import input_name
 from ptp_tui.export.grid import grid_times
 from ptp_tui.results import run_parameters, write_plan
 from ptp_tui.robot import load_robot
@@ -190,12 +191,14 @@ def test_a_folder_without_results_is_refused(tmp_path):
 
 
 def test_zone_blending_and_batch_parts_export_too(tmp_path):
-    """A batch folder: one segments-<part>.parquet per input; the zone-blended method re-evaluates exactly too."""
+    """A batch part (segments-<part>.parquet) is exported under each input's name; the zone-blended method
+    re-evaluates exactly too."""
     zone = {"continuous": ("continuous", "zone", parse_zone("10%"))}
     _, trajs = plan_folder(tmp_path / "batch", "paper6", TABLE6, zone)
     (tmp_path / "batch" / "segments.parquet").rename(tmp_path / "batch" / "segments-table6_csv.parquet")
     assert export(tmp_path / "batch", "--format", "ros2").exit_code == 0
-    msg = json.loads((tmp_path / "batch" / "export" / "table6_csv.continuous.trajectory.json").read_text())
+    name = input_name(pl.read_parquet(tmp_path / "batch" / "segments-table6_csv.parquet")["source"][0])
+    msg = json.loads((tmp_path / "batch" / "export" / f"{name}.continuous.trajectory.json").read_text())
     t = grid_times(trajs["continuous"].total_time, 500.0)
     assert_close([p["positions"] for p in msg["points"]], trajs["continuous"].evaluate(t).q)
 

@@ -13,7 +13,7 @@ from ptp_tui.api import plan_robot
 from ptp_tui.errors import PtpError
 from ptp_tui.batch.job import JOB_KEYS, direct_job, expand_inputs, prepare, read_job
 from ptp_tui.batch.local import locked, run_batch
-from ptp_tui.dataset import part_name
+from ptp_tui.dataset import input_name, part_name, source_paths
 from ptp_tui.results import RUNS_SCHEMA, SAMPLE_SCHEMA, samples_frame, trajectory_from_segments
 from ptp_tui.robot import load_robot
 from ptp_tui.waypoints import read_waypoints
@@ -130,8 +130,10 @@ def test_inputs_sorted_unique_and_part_names_distinct(tmp_path):
     job = read_job(job_file(tmp_path, inputs='["inputs/*.csv", "inputs/wp_01.csv", "inputs/wp_0[01].csv"]'))
     items = expand_inputs(job)
     assert [i.source for i in items] == ["inputs/wp_00.csv", "inputs/wp_01.csv", "inputs/wp_02.csv"]
-    assert part_name("a/wp.csv") != part_name("b/wp.csv")
-    assert part_name("a b/w*p.csv").startswith("w_p-")
+    assert input_name("a/wp.csv") != input_name("b/wp.csv")
+    assert input_name("a b/w*p.csv").startswith("w_p-")
+    assert {i.part for i in items} <= {f"{k:02x}" for k in range(256)}  # one of 256 parts, by the source's hash
+    assert [i.part for i in items] == [part_name(i.source) for i in items]
 
 
 def test_globs_never_take_the_jobs_own_output(tmp_path):
@@ -272,11 +274,11 @@ def test_a_source_that_left_the_job_is_kept_until_pruned(tmp_path):
     run(read_job(job_file(tmp_path)))
     paths[0].unlink()
     kept = run(read_job(job_file(tmp_path)))
-    assert len(kept.strays) == 3 and not kept.pruned  # its segments, samples and verify parts
+    assert kept.strays == ("inputs/wp_00.csv",) and not kept.pruned
     assert set(pl.read_parquet(tmp_path / "out" / "runs.parquet")["source"]) == {f"inputs/wp_0{k}.csv" for k in range(3)}
     logged = []
     result = run(read_job(job_file(tmp_path)), prune=True, log=logged.append)
-    assert len(result.pruned) == 3 and len(logged) == 3 and all("removing" in line for line in logged)
+    assert result.pruned == ("inputs/wp_00.csv",) and len(logged) == 1 and "removing inputs/wp_00.csv" in logged[0]
     assert set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["source"]) == {"inputs/wp_01.csv", "inputs/wp_02.csv"}
 
 
@@ -285,9 +287,9 @@ def test_a_killed_runs_leftovers_are_ignored_and_cleaned(tmp_path):
     job = read_job(job_file(tmp_path))
     run(job)
     out = tmp_path / "out"
-    segments = sorted(out.glob("segments-*.parquet"))
-    (out / f".{segments[0].name}.999.tmp").write_bytes(b"half a parquet file")
-    segments[1].unlink()  # killed after writing samples and verify, before its segments part
+    segments = source_paths(out, "inputs/wp_01.csv")["segments"]
+    (out / f".{segments.name}.999.tmp").write_bytes(b"half a parquet file")
+    segments.unlink()  # killed after writing samples and verify, before its segments part
     result = run(job)
     assert [o.status for o in result.outcomes] == ["skipped", "ok"]
     assert not list(out.glob(".*.tmp"))
@@ -326,6 +328,6 @@ def test_runs_rows_survive_the_metadata_round_trip(tmp_path):
     run(read_job(job_file(tmp_path)))
     (part,) = (tmp_path / "out").glob("segments-*.parquet")
     meta = pl.read_parquet_metadata(part)
-    stored = json.loads(meta["ptp_runs"])
-    assert [r["method"] for r in stored] == ["proposed", "reference"]
-    assert meta["ptp_content_hash"] == stored[0]["content_hash"]
+    (source, stored), = json.loads(meta["ptp_runs"]).items()
+    assert source == "inputs/wp_00.csv" and [r["method"] for r in stored] == ["proposed", "reference"]
+    assert json.loads(meta["ptp_content_hashes"]) == {source: stored[0]["content_hash"]}

@@ -20,6 +20,7 @@ import polars as pl
 import pytest
 
 from conftest import ROOT
+from cron import held_sources
 
 BAD = ROOT / "tests" / "data" / "bad"
 ROBOTS = ROOT / "robots"
@@ -463,8 +464,7 @@ def test_ctrl_c_stops_a_batch_soon_leaving_only_whole_files(tmp_path):
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr
-    parts = sorted(out.glob("segments-*.parquet"))
-    assert len(parts) < 40, "the queued inputs were planned after Ctrl-C"
+    assert len(held_sources(out)) < 40, "the queued inputs were planned after Ctrl-C"
     assert not list(out.glob(".*.tmp"))
     for table in out.glob("*.parquet"):
         pl.read_parquet(table)

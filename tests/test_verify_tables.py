@@ -3,6 +3,7 @@ short, of another source, with a duplicated row or a column missing; verify rows
 runs.parquet lists an input ok whose parts are gone or stale. Each is one line naming the table and the input,
 exit 2, under cron's environment; the untouched results pass."""
 
+import json
 import shutil
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import polars as pl
 import pytest
 
 from cron import cron, one_error_line, write_inputs
+from ptp_tui.dataset import HASH_KEY, source_paths
 
 ROOT = Path(__file__).resolve().parent.parent
 TABLE6 = ROOT / "jobs" / "table6.csv"
@@ -82,7 +84,7 @@ def test_damaged_verification_is_named(planned, tmp_path, change, message):
 def test_a_batch_input_whose_segments_part_is_gone_is_named(batch, tmp_path):
     copy = tmp_path / "copy"
     shutil.copytree(batch, copy)
-    (part,) = copy.glob("segments-b-*.parquet")
+    part = source_paths(copy, "in/b.csv")["segments"]  # b's part holds b alone
     part.unlink()
     one_error_line(cron("verify", copy, cwd=tmp_path), 2, f"samples-{part.name[9:]}: no {part.name} beside it")
     for other in copy.glob(f"*-{part.name[9:]}"):
@@ -94,8 +96,10 @@ def test_a_batch_input_whose_segments_part_is_gone_is_named(batch, tmp_path):
 def test_a_batch_part_from_another_run_is_named(batch, tmp_path):
     copy = tmp_path / "copy"
     shutil.copytree(batch, copy)
-    (a,) = copy.glob("segments-a-*.parquet")
-    (c,) = copy.glob("segments-c-*.parquet")
+    a, c = (source_paths(copy, f"in/{name}.csv")["segments"] for name in "ac")
     shutil.copy(c, a)  # c's segments under a's name
-    proc = cron("verify", copy, cwd=tmp_path)
-    one_error_line(proc, 2, "runs.parquet: lists in/a.csv (proposed) as planned from ")
+    one_error_line(cron("verify", copy, cwd=tmp_path), 2,
+                   f"runs.parquet: lists in/a.csv (proposed) as ok, but its segments part {a.name} does not hold it")
+    frame, meta = pl.read_parquet(a), pl.read_parquet_metadata(a)
+    frame.write_parquet(a, metadata={**meta, HASH_KEY: json.dumps({"in/a.csv": "0" * 64})})  # a planned from other content
+    one_error_line(cron("verify", copy, cwd=tmp_path), 2, "runs.parquet: lists in/a.csv (proposed) as planned from ")

@@ -50,7 +50,7 @@ def run_dask(
             client.register_plugin(type("DieWithNanny", (WorkerPlugin,), {"setup": lambda self, worker: own_worker()})())
             client.register_plugin(type("DieWithBatch", (NannyPlugin,), {"setup": lambda self, nanny: die_with_parent()})())
         todo, outcomes = split_skipped(batch, force, report)
-        futures = [client.submit(run_chunk, task, items, True, pure=False) for items in chunks(todo, fail_fast)]
+        futures = [client.submit(run_chunk, task, items, True, fail_fast, pure=False) for items in chunks(todo, fail_fast)]
         try:
             for future in as_completed(futures):
                 collect(future.result(), outcomes, report)

@@ -16,7 +16,7 @@ from pathlib import Path
 from ptp_tui.atomic import signals_held
 from ptp_tui.batch.job import Batch
 from ptp_tui.batch.outcome import Outcome, Result, stamp
-from ptp_tui.batch.resume import remove_parts, remove_temporaries, split_skipped, stray_parts, write_runs
+from ptp_tui.batch.resume import remove_sources, remove_temporaries, split_skipped, stray_sources, write_runs
 from ptp_tui.batch.work import chunks, run_chunk
 from ptp_tui.batch.workers import stop_on_signals, worker_init
 from ptp_tui.dataset import LOCK
@@ -52,9 +52,9 @@ def run_batch(
     report: Callable[[Outcome], None] = lambda outcome: None, prune: bool = False,
     log: Callable[[str], None] = lambda line: None, scheduler: str | None = None, executor: str = "local",
 ) -> Result:
-    """Run every input (in `workers` processes), report each outcome, then write runs.parquet. The parts of
+    """Run every input (in `workers` processes), report each outcome, then write runs.parquet. The rows of
     sources not in the job are kept (other jobs' or earlier runs' results), removed only with `prune`
-    once every input was run, each logged before it goes. With the dask executor, the chunks run on a Dask
+    once every input was run, each source logged before it goes. With the dask executor, the chunks run on a Dask
     cluster (`scheduler`'s, or a local one of `workers` processes) and this process keeps the lock and runs."""
     output = batch.job.output
     start = time.perf_counter()
@@ -70,11 +70,11 @@ def run_batch(
             outcomes, complete = run_serial(batch, force, fail_fast, report)
         order = {item.source: i for i, item in enumerate(batch.inputs)}
         outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
-        others = stray_parts(batch)
-        pruned = remove_parts(others, log) if prune and complete else ()
+        others = stray_sources(batch)
+        pruned = remove_sources(batch, others, log) if prune and complete else ()
         write_runs(batch, outcomes)
         remove_temporaries(output)  # of a worker that died mid-write (its input ran again elsewhere)
-    strays = tuple(str(path) for path in others if str(path) not in pruned)
+    strays = tuple(s for sources in others.values() for s in sources if s not in pruned)
     return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned, strays)
 
 
@@ -82,7 +82,7 @@ def run_serial(batch: Batch, force: bool, fail_fast: bool, report: Callable) -> 
     """Every input in this process, in order, a chunk at a time."""
     outcomes = []
     for items in chunks(batch.inputs, fail_fast):
-        for outcome in run_chunk(batch, items, force):
+        for outcome in run_chunk(batch, items, force, fail_fast):
             outcomes.append(outcome)
             report(outcome)
             if fail_fast and outcome.status == "error":
@@ -102,7 +102,7 @@ def run_parallel(batch: Batch, workers: int, force: bool, fail_fast: bool, repor
         try:
             todo, outcomes = split_skipped(batch, force, report)
             with signals_held():  # workers start with Ctrl-C, SIGTERM and SIGHUP blocked: the batch answers them
-                pending = {pool.submit(run_chunk, task, items, True) for items in chunks(todo, fail_fast)}
+                pending = {pool.submit(run_chunk, task, items, True, fail_fast) for items in chunks(todo, fail_fast)}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:

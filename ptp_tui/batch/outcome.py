@@ -34,8 +34,8 @@ class Result:
     complete: bool  # every input was run (not stopped by --fail-fast)
     seconds: float
     workers: int
-    pruned: tuple[str, ...] = ()  # part files removed (--prune)
-    strays: tuple[str, ...] = ()  # part files of sources not in this job, kept
+    pruned: tuple[str, ...] = ()  # sources not in this job whose rows were removed (--prune)
+    strays: tuple[str, ...] = ()  # sources not in this job whose rows were kept
 
     def count(self, status: str) -> int:
         return sum(o.status == status for o in self.outcomes)

@@ -32,9 +32,9 @@ def summary_text(result: Result) -> str:
     lines.append(f"{'total':<8} {total:>7}  in {result.seconds:.2f} s with {result.workers} worker(s)")
     lines.extend(method_table(result))
     if result.pruned:
-        lines.append(f"removed {len(result.pruned)} part file(s) of sources not in the job (--prune)")
+        lines.append(f"removed the rows of {len(result.pruned)} source(s) not in the job (--prune)")
     if result.strays:
-        lines.append(f"kept {len(result.strays)} part file(s) of sources not in this job (--prune removes them)")
+        lines.append(f"kept the rows of {len(result.strays)} source(s) not in this job (--prune removes them)")
     failed = [o for o in result.outcomes if o.status == "error"]
     if failed:
         lines.append("failed inputs:")

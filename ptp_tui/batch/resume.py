@@ -1,61 +1,49 @@
-"""Resume: which inputs are done (their parts whole and planned from the same content hash), and the
-folder's bookkeeping around a run: runs.parquet, temporaries, and parts of sources not in the job."""
+"""Resume: which inputs are done (every table they need holds them from the same content hash), and the
+folder's bookkeeping around a run: runs.parquet, temporaries, and the rows of sources not in the job."""
 
 from __future__ import annotations
 
 import hashlib
-import json
 from collections.abc import Callable
-from datetime import datetime
 from pathlib import Path
 from typing import Any
 
 from ptp_tui.batch.job import Batch, Input
 from ptp_tui.batch.outcome import Outcome, stamp
-from ptp_tui.dataset import HASH_KEY, RUNS, RUNS_KEY, SIZES_KEY, batch_parts, part_of, source_paths, table_paths, wanted_tables
+from ptp_tui.batch.parts import PartState, finished_rows, read_state, write_part
+from ptp_tui.dataset import RUNS, batch_parts, held, part_name, part_of, table_paths, wanted_tables
+
 
 def content_key(fingerprint: str, data: bytes) -> str:
     """The content hash of one input: its bytes plus the job's fingerprint."""
     return hashlib.sha256(fingerprint.encode() + hashlib.sha256(data).digest()).hexdigest()
 
 
-def skipped(batch: Batch, item: Input) -> Outcome | None:
-    """The outcome of an input whose parts are current (nothing to do), else None."""
-    try:
-        key = content_key(batch.fingerprint, item.path.read_bytes())
-    except OSError:
-        return None  # planning it records the error
-    done = finished_rows(table_paths(batch.job.output, item.part), key, wanted_tables(batch.job.rate, batch.job.verify))
-    return None if done is None else Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in done))
-
-
-def finished_rows(paths: dict[str, Path], key: str, wanted: set[str]) -> list[dict[str, Any]] | None:
-    """The runs rows stored with an input's parts if every method succeeded from `key` and exactly the
-    wanted parts are there, whole (each footer readable and planned from `key`, each companion of the size
-    its segments part recorded); None if the input must be planned again."""
-    import polars as pl
-
-    if any(path.is_file() != (table in wanted) for table, path in paths.items()):
-        return None
-    try:
-        metas = {table: pl.read_parquet_metadata(paths[table]) for table in wanted}
-        sizes = json.loads(metas["segments"][SIZES_KEY])
-        rows = json.loads(metas["segments"][RUNS_KEY])
-        actual = {paths[t].name: paths[t].stat().st_size for t in wanted - {"segments"}}
-    except (OSError, KeyError, ValueError, pl.exceptions.PolarsError):
-        return None
-    if any(meta.get(HASH_KEY) != key for meta in metas.values()) or sizes != actual:
-        return None
-    if any(r["status"] != "ok" for r in rows):
-        return None
-    return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
+def done_outcomes(batch: Batch, items: list[Input] | tuple[Input, ...]) -> dict[str, Outcome]:
+    """The outcomes of the inputs whose rows are current (nothing to do), by source; each part's metadata is
+    read once."""
+    wanted = wanted_tables(batch.job.rate, batch.job.verify)
+    states: dict[str, PartState] = {}
+    done = {}
+    for item in items:
+        try:
+            key = content_key(batch.fingerprint, item.path.read_bytes())
+        except OSError:
+            continue  # planning it records the error
+        if item.part not in states:
+            states[item.part] = read_state(batch.job.output, item.part)
+        rows = finished_rows(states[item.part], item.source, key, wanted)
+        if rows is not None:
+            done[item.source] = Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in rows))
+    return done
 
 
 def split_skipped(batch: Batch, force: bool, report: Callable) -> tuple[list[Input], list[Outcome]]:
     """The inputs to plan, and the outcomes (reported) of those unchanged since their last success."""
     todo, outcomes = [], []
+    done = {} if force else done_outcomes(batch, batch.inputs)
     for item in batch.inputs:
-        outcome = None if force else skipped(batch, item)
+        outcome = done.get(item.source)
         if outcome is None:
             todo.append(item)
         else:
@@ -93,13 +81,19 @@ def earlier_runs(batch: Batch, schema: Any) -> Any:
         old = None
     if old is None:
         return pl.DataFrame(schema=schema)
-    kept = [s for s in old["source"].unique().to_list() if s not in mine and there(batch, s)]
+    holding: dict[str, dict[str, str]] = {}
+    kept = [s for s in old["source"].unique().to_list() if s not in mine and there(batch, s, holding)]
     return old.filter(pl.col("source").is_in(kept)).sort("source", maintain_order=True)
 
 
-def there(batch: Batch, source: str | None) -> bool:
-    """Whether a source's segments part is in the output folder."""
-    return source is not None and source_paths(batch.job.output, source)["segments"].is_file()
+def there(batch: Batch, source: str | None, holding: dict[str, dict[str, str]]) -> bool:
+    """Whether a source's segments part holds it (`holding` keeps each part's sources, read once)."""
+    if source is None:
+        return False
+    part = part_name(source)
+    if part not in holding:
+        holding[part] = held(table_paths(batch.job.output, part)["segments"])
+    return source in holding[part]
 
 
 def remove_temporaries(output: Path) -> None:
@@ -108,15 +102,23 @@ def remove_temporaries(output: Path) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def stray_parts(batch: Batch) -> list[Path]:
-    """The part files of sources not among the job's inputs: another job's, or of inputs that are gone."""
-    keep = {item.part for item in batch.inputs}
-    return [path for path in batch_parts(batch.job.output) if part_of(path) not in keep]
+def stray_sources(batch: Batch) -> dict[str, list[str]]:
+    """By part, the sources its files hold that are not among the job's inputs: another job's, or gone inputs'."""
+    mine = {item.source for item in batch.inputs}
+    strays = {}
+    for part in sorted({part_of(path) for path in batch_parts(batch.job.output)}):
+        state = read_state(batch.job.output, part)
+        others = sorted({s for hashes in state.hashes.values() for s in hashes} - mine)
+        if others:
+            strays[part] = others
+    return strays
 
 
-def remove_parts(paths: list[Path], log: Callable[[str], None]) -> tuple[str, ...]:
-    """Remove part files (--prune), logging each before it goes."""
-    for path in paths:
-        log(f"{stamp()} removing {path}")
-        path.unlink(missing_ok=True)
-    return tuple(str(path) for path in paths)
+def remove_sources(batch: Batch, strays: dict[str, list[str]], log: Callable[[str], None]) -> tuple[str, ...]:
+    """Remove the rows of sources not in the job from their parts (--prune), logging each source before it goes."""
+    output = batch.job.output
+    for part, sources in strays.items():
+        for source in sources:
+            log(f"{stamp()} removing {source} from {output}/*-{part}.parquet")
+        write_part(output, part, {}, set(sources))
+    return tuple(s for sources in strays.values() for s in sources)

@@ -5,7 +5,6 @@ This is what a worker process (local or on Dask) runs; every input's parts are w
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -15,19 +14,28 @@ from typing import Any
 
 from ptp_tui.batch.job import Batch, Input
 from ptp_tui.batch.outcome import Outcome
-from ptp_tui.batch.resume import content_key, skipped
+from ptp_tui.batch.parts import Planned, write_part
+from ptp_tui.batch.resume import content_key, done_outcomes
 from ptp_tui.batch.workers import _stop, holds_lock
-from ptp_tui.dataset import HASH_KEY, RUNS_KEY, SIZES_KEY, TABLES, table_paths
-from ptp_tui.errors import PtpError, WriteError
+from ptp_tui.errors import PtpError
 
-CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified and written one by one
+CHUNK = 16  # inputs read and planned together (planner.plan_many), verified one by one, then written
 
 
 def chunks(items: tuple[Input, ...] | list[Input], fail_fast: bool) -> Iterator[list[Input]]:
-    """The inputs CHUNK at a time (one at a time with --fail-fast, which stops at the first failure)."""
-    size = 1 if fail_fast else CHUNK
-    for start in range(0, len(items), size):
-        yield list(items[start : start + size])
+    """The tasks of a run: every input of a part in one task (so no two workers rewrite one file), parts taken
+    in input order and joined until a task has CHUNK inputs (one part a task with --fail-fast)."""
+    parts: dict[str, list[Input]] = {}
+    for item in items:
+        parts.setdefault(item.part, []).append(item)
+    task: list[Input] = []
+    for inputs in parts.values():
+        task += inputs
+        if fail_fast or len(task) >= CHUNK:
+            yield task
+            task = []
+    if task:
+        yield task
 
 
 @dataclass(frozen=True)
@@ -74,41 +82,55 @@ def plan_together(batch: Batch, items: list[Input]) -> dict[str, Prepared]:
     return ready
 
 
-def run_chunk(batch: Batch, items: list[Input], force: bool) -> list[Outcome]:
-    """Run a few inputs: the unchanged ones are skipped, the others planned together and each verified and
-    written on its own."""
-    outcomes = {}
-    for item in items:
-        if not force and (outcome := skipped(batch, item)) is not None:
-            outcomes[item.source] = outcome
+def run_chunk(batch: Batch, items: list[Input], force: bool, fail_fast: bool = False) -> list[Outcome]:
+    """Run a task's inputs: the unchanged ones are skipped, the others planned CHUNK at a time together and
+    each verified on its own; each part is rewritten once a piece is planned (at --fail-fast, up to the
+    first failure)."""
+    outcomes = {} if force else done_outcomes(batch, items)
     todo = [item for item in items if item.source not in outcomes]
-    ready = plan_together(batch, todo)
-    for item in todo:
-        if _stop and _stop[0].is_set():
-            break  # the batch was stopped: the rest of the chunk is planned by the next run
-        outcomes[item.source] = run_input(batch, item, True, ready.get(item.source))
+    for start in range(0, len(todo), CHUNK):
+        if not run_piece(batch, todo[start : start + CHUNK], outcomes, fail_fast):
+            break
     return [outcomes[item.source] for item in items if item.source in outcomes]
 
 
-def run_input(batch: Batch, item: Input, force: bool, ready: Prepared | None = None) -> Outcome:
-    """Plan one input with every method (or take its `ready` plans) and write its parts, or skip it if its
-    parts are current."""
-    if not force and (outcome := skipped(batch, item)) is not None:
-        return outcome
+def run_piece(batch: Batch, items: list[Input], outcomes: dict[str, Outcome], fail_fast: bool) -> bool:
+    """Plan a few inputs together, verify each, then rewrite each part they are in with them; False if the run
+    stops here (the batch was stopped, or an input failed at --fail-fast)."""
+    ready = plan_together(batch, items)
+    planned: dict[str, dict[str, Planned]] = {}
+    going = True
+    for item in items:
+        if _stop and _stop[0].is_set():
+            going = False  # the batch was stopped: the rest of the chunk is planned by the next run
+            break
+        outcome, done = run_input(batch, item, ready.get(item.source))
+        outcomes[item.source] = outcome
+        if done is not None:
+            planned.setdefault(item.part, {})[item.source] = done
+        if fail_fast and outcome.status == "error":
+            going = False
+            break
+    for part, inputs in planned.items():
+        write_part(batch.job.output, part, inputs, before_rename=holds_lock)
+    return going
+
+
+def run_input(batch: Batch, item: Input, ready: Prepared | None = None) -> tuple[Outcome, Planned | None]:
+    """Plan one input with every method (or take its `ready` plans): its outcome, and what to write of it (None
+    if no method planned)."""
     start = time.perf_counter() - (sum(ready.seconds.values()) if ready else 0.0)
-    paths = table_paths(batch.job.output, item.part)
-    key = None
+    key, done = None, None
     try:
         key = content_key(batch.fingerprint, item.path.read_bytes())
-        rows = plan_and_write(batch, item, key, paths, ready)
-    except WriteError:
-        raise  # a full disk fails every input after it: the batch stops, earlier results intact
-    except Exception as exc:  # one bad input must not stop the batch: record it, keep its earlier parts, go on
+        done = plan_input(batch, item, key, ready)
+        rows = done.rows
+    except Exception as exc:  # one bad input must not stop the batch: record it, keep its earlier rows, go on
         message = error_message(exc, item.path)
         rows = tuple(error_row(batch, item, m, message, key) for m in batch.job.methods)
     failed = [r["error"] for r in rows if r["status"] == "error"]
     status = "error" if failed else "ok"
-    return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start)
+    return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start), done
 
 
 def error_row(batch: Batch, item: Input, method: str, message: str, key: str | None) -> dict[str, Any]:
@@ -125,18 +147,15 @@ def error_message(exc: Exception, path: Path) -> str:
     return f"internal error: {type(exc).__name__}: {exc}"
 
 
-def plan_and_write(
-    batch: Batch, item: Input, key: str, paths: dict[str, Path], ready: Prepared | None = None
-) -> tuple[dict[str, Any], ...]:
-    """Plan (and verify) every method on one input, write its parts together (segments renamed last),
-    and return its runs rows.
+def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = None) -> Planned:
+    """Plan (and verify) every method on one input: its runs rows and its frame of each table.
 
     A method that cannot plan the input, or whose verification fails, is an error row, so a rerun plans
     it again; the methods that planned are written all the same (verify.parquet says where one fails)."""
     import polars as pl
 
     from ptp_tui.pipeline import verify_runs
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame, write_all_atomic
+    from ptp_tui.results import samples_frame, segments_frame, verify_frame
     from ptp_tui.waypoints import read_waypoints
 
     job = batch.job
@@ -175,14 +194,7 @@ def plan_and_write(
     if reports:
         frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
     frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
-    ordered = tuple(rows[m] for m in job.methods)
-    stored = json.dumps(list(ordered), default=datetime.isoformat)
-    write_all_atomic(
-        {paths[t]: frames[t] for t in TABLES if t in frames}, {HASH_KEY: key, RUNS_KEY: stored}, SIZES_KEY, holds_lock
-    )
-    for table in set(TABLES) - set(frames):
-        paths[table].unlink(missing_ok=True)  # left by an earlier run with other parameters
-    return ordered
+    return Planned(key, tuple(rows[m] for m in job.methods), frames)
 
 
 def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 
 from ptp_tui.continuous import ContinuousTrajectory
-from ptp_tui.dataset import segment_files
+from ptp_tui.dataset import input_name, plan_paths, segment_files
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.consistency import read_parquet
@@ -19,7 +19,7 @@ from ptp_tui.robot import Robot
 class Written:
     """One trajectory of a results folder, the robot it was planned for, and the name its exports take."""
 
-    name: str  # "<input>.<method>": the input's batch part or file stem, then the method
+    name: str  # "<input>.<method>": the input's name in a batch (dataset.input_name) or file stem, then the method
     source: str
     method: str
     trajectory: Trajectory | ContinuousTrajectory
@@ -45,10 +45,10 @@ def read_written(out_dir: Path, robot: str | None = None) -> list[Written]:
 
 
 def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple, Robot]) -> list[Written]:
-    """The trajectories of one segments part, each named for its input (batch part or file stem) and method."""
-    part = path.name[len("segments-"):-len(".parquet")]  # empty for `ptp plan --out`
+    """The trajectories of one segments file, each named for its input (its batch name or file stem) and method."""
+    batch = path.name != plan_paths(path.parent)["segments"].name  # a batch part holds many inputs
     return [
-        Written(f"{part or Path(source).stem}.{method}", source, method, traj, bot)
+        Written(f"{input_name(source) if batch else Path(source).stem}.{method}", source, method, traj, bot)
         for source, method, _, bot, traj in part_trajectories(out_dir, path, read_parquet(path), robot, robots)
     ]
 

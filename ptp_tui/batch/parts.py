@@ -1,0 +1,104 @@
+"""A batch part rewritten: the rows of the inputs it already holds kept, those of the inputs planned now put
+in their place, every table of the part renamed into place together (atomic.replace_all).
+
+A part holds every input whose source hashes to it (dataset.part_name). Only the task that owns a part
+writes it during a run, so a rewrite never races another; the other inputs' rows are carried over as
+they are, and a file that cannot be read carries over none of them (their jobs plan them again).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from ptp_tui.dataset import HASH_KEY, RUNS_KEY, TABLES, held, read_json_key, table_paths
+
+
+@dataclass(frozen=True)
+class Planned:
+    """One input planned and ready to write: its content hash, its runs rows, and its frame of each table."""
+
+    key: str
+    rows: tuple[dict[str, Any], ...]
+    frames: dict[str, Any]  # table -> polars DataFrame
+
+
+@dataclass(frozen=True)
+class PartState:
+    """What a part's files say about their inputs: the content hash of each by table, and the runs rows."""
+
+    hashes: dict[str, dict[str, str]]  # table -> source -> content hash
+    runs: dict[str, list[dict[str, Any]]]  # source -> its runs rows, from the segments file
+
+
+def read_state(output: Path, part: str) -> PartState:
+    """A part's state from its files' metadata (footers only); a missing or unreadable file holds nothing."""
+    paths = table_paths(output, part)
+    runs = read_json_key(paths["segments"], RUNS_KEY) or {}
+    return PartState({table: held(path) for table, path in paths.items()}, runs)
+
+
+def finished_rows(state: PartState, source: str, key: str, wanted: set[str]) -> list[dict[str, Any]] | None:
+    """The runs rows of `source` if every method succeeded from `key` and exactly the wanted tables hold it,
+    each planned from `key`; None if the input must be planned again."""
+    for table in TABLES:
+        stored = state.hashes[table].get(source)
+        if (stored is not None) != (table in wanted) or stored not in (None, key):
+            return None
+    rows = state.runs.get(source)
+    if not isinstance(rows, list) or not rows or any(r.get("status") != "ok" for r in rows):
+        return None
+    return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
+
+
+def write_part(
+    output: Path, part: str, planned: dict[str, Planned], drop: set[str] = frozenset(),
+    before_rename: Callable[[], None] = lambda: None,
+) -> None:
+    """Rewrite a part with the `planned` inputs in it and the `drop` sources out of it, keeping every other
+    input it holds; rows sorted by source, so the files do not depend on which run planned what. A table
+    left without rows loses its file."""
+    import polars as pl
+
+    from ptp_tui.results import write_all_atomic
+
+    paths = table_paths(output, part)
+    state = read_state(output, part)
+    kept = set(state.hashes["segments"]) - set(planned) - set(drop)
+    if old_rows(paths["segments"], {s: "" for s in kept}) is None:
+        kept = set()  # their segments are lost: none of their rows is kept
+    frames, own = {}, {}
+    for table in TABLES:
+        keep = {s: k for s, k in state.hashes[table].items() if s in kept}
+        old = old_rows(paths[table], keep)
+        if old is None:
+            keep, old = {}, []
+        fresh = [p.frames[table] for p in planned.values() if table in p.frames]
+        hashes = {**keep, **{s: p.key for s, p in planned.items() if table in p.frames}}
+        if hashes:
+            frames[paths[table]] = pl.concat([*old, *fresh]).sort("source", maintain_order=True)
+            own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
+    if paths["segments"] in frames:
+        runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: list(p.rows) for s, p in planned.items()}}
+        stored = json.dumps(dict(sorted(runs.items())), default=datetime.isoformat)
+        own[paths["segments"]][RUNS_KEY] = stored
+    write_all_atomic(frames, None, before_rename, own)
+    for path in paths.values():
+        if path not in frames:
+            path.unlink(missing_ok=True)  # no input needs it any more
+
+
+def old_rows(path: Path, keep: dict[str, str]) -> list[Any] | None:
+    """The rows of the `keep` sources in a part's file ([] if none are kept), None if it cannot be read."""
+    import polars as pl
+
+    if not keep:
+        return []
+    try:
+        return [pl.read_parquet(path).filter(pl.col("source").is_in(list(keep)))]
+    except (OSError, pl.exceptions.PolarsError):
+        return None
