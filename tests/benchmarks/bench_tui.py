@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import fcntl
+import json
 import os
 import pty
 import select
@@ -60,32 +61,29 @@ def batch_folder(n: int) -> Path:
     """A batch output folder of `n` inputs (3 random paper6 waypoints each, both methods), as `ptp batch` lays
     it out; written once (a real `ptp batch` of 10,000 files takes minutes on this machine)."""
     from ptp_tui.api import plan_robot
-    from ptp_tui.errors import PtpError
-    from ptp_tui.dataset import part_name
-    from ptp_tui.results import run_parameters, runs_frame, segments_frame, trajectory_from_segments, write_atomic
+    from ptp_tui.dataset import HASH_KEY, part_name
+    from ptp_tui.results import run_parameters, runs_frame, segments_frame, write_atomic
     from ptp_tui.robot import load_robot
 
     import polars as pl
 
-    out = CACHE / f"batch_{n}"
+    out = CACHE / f"batch_parts_{n}"  # batch_<n> held the earlier layout, one file per input
     if (out / "runs.parquet").exists():
-        try:  # written by an older layout: write it again
-            part = pl.read_parquet(next(out.glob("segments-*.parquet")))
-            trajectory_from_segments(part.filter(pl.col("method") == "proposed"))
-            return out
-        except PtpError:
-            pass
+        return out
     out.mkdir(parents=True, exist_ok=True)
     bot = load_robot("paper6")
     run = run_parameters(bot, "C", "paper")
     rng = np.random.default_rng(5)
-    rows = []
+    rows, parts = [], {}
     for i in range(n):
         source = f"inputs/path_{i:05d}.csv"
         trajs = [plan_robot(bot, rng.uniform(-1, 1, (3, 6)), m, "C") for m in ("proposed", "reference")]
-        write_atomic(pl.concat([segments_frame(t, source, run) for t in trajs]), out / f"segments-{part_name(source)}.parquet")
+        parts.setdefault(part_name(source), {})[source] = pl.concat([segments_frame(t, source, run) for t in trajs])
         rows += [{"source": source, "method": t.method, "status": "ok", "n_segments": t.n_segments,
                   "total_time": t.total_time, "robot": "paper6", "config": "C"} for t in trajs]
+    for part, frames in parts.items():
+        hashes = json.dumps(dict.fromkeys(sorted(frames), "bench"))
+        write_atomic(pl.concat(list(frames.values())), out / f"segments-{part}.parquet", {HASH_KEY: hashes})
     write_atomic(runs_frame(rows), out / "runs.parquet")
     return out
 
