@@ -17,6 +17,7 @@ import polars as pl
 
 from ptp_tui.atomic import replace_all, write_reason
 from ptp_tui.continuous import ContinuousTrajectory, Motions
+from ptp_tui.dataset import companion, plan_paths
 from ptp_tui.errors import PtpError, WriteError
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, Trajectory
@@ -351,24 +352,19 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
 
 
 def write_all_atomic(
-    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None, sizes_key: str | None = None,
-    before_rename: Callable[[], None] = lambda: None,
+    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None,
+    before_rename: Callable[[], None] = lambda: None, own: dict[Path, dict[str, str]] | None = None,
 ) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
     before the first is renamed into place, so a full disk or an interrupt leaves the old files, never a mix.
 
-    With `sizes_key`, the last file's metadata also records the byte size of each earlier one (JSON by file
-    name), so a reader can tell its companions are whole. `before_rename` runs once all are written (a
-    worker checks there that it may still write). Every file carries the project version and its columns'
-    units in its metadata, beside `metadata`. Any write error is a WriteError naming the file."""
-    sizes: dict[str, int] = {}
-    last = Path(list(frames)[-1]) if frames else None
-
+    `before_rename` runs once all are written (a worker checks there that it may still write). Every file
+    carries the project version and its columns' units in its metadata, beside `metadata` and its `own`
+    entries (by path). Any write error is a WriteError naming the file."""
     def writer(path: Path, frame: pl.DataFrame) -> Callable[[Path], None]:
         def write(tmp: Path) -> None:
-            extra = {sizes_key: json.dumps(sizes)} if sizes_key and path == last else {}
-            frame.write_parquet(tmp, metadata={**table_metadata(frame), **(metadata or {}), **extra}, **PARQUET_OPTIONS)
-            sizes[path.name] = tmp.stat().st_size
+            extra = {**table_metadata(frame), **(metadata or {}), **(own or {}).get(path, {})}
+            frame.write_parquet(tmp, metadata=extra, **PARQUET_OPTIONS)
         return write
 
     replace_all({Path(p): writer(Path(p), f) for p, f in frames.items()}, before_rename, (OSError, pl.exceptions.PolarsError))
@@ -394,28 +390,29 @@ def write_plan(
     run that this one lacks is removed)."""
     if out.exists() and not out.is_dir():
         raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
+    paths = plan_paths(out)
     frames = {  # all built before any is written, so an error here writes nothing
-        "segments.parquet": pl.concat([segments_frame(t, source, run) for t in trajs]),
-        "samples.parquet": pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
-        "verify.parquet": pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
+        paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs]),
+        paths["samples"]: pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
+        paths["verify"]: pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise WriteError(f"cannot write results: {out}: {write_reason(exc)}") from None
-    write_all_atomic({out / name: frame for name, frame in frames.items() if frame is not None})
-    for name, frame in frames.items():
+    write_all_atomic({path: frame for path, frame in frames.items() if frame is not None})
+    for path, frame in frames.items():
         if frame is None:
-            (out / name).unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
+            path.unlink(missing_ok=True)  # left by an earlier run, it would not match these segments
 
 
 def write_rechecks(results: list, out_dir: Path) -> None:
-    """Write the reports of `ptp verify` as OUT_DIR/verify<part>.parquet, beside each segments<part>.parquet."""
-    parts: dict[str, list] = {}
+    """Write the reports of `ptp verify` as verify<part>.parquet, beside each segments<part>.parquet of `out_dir`."""
+    parts: dict[Path, list] = {}
     for r in results:
-        parts.setdefault(r.part, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
-    for part, frames in parts.items():
-        write_atomic(pl.concat(frames), out_dir / f"verify{part}.parquet")
+        parts.setdefault(r.segments, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel)))
+    for segments, frames in parts.items():
+        write_atomic(pl.concat(frames), companion(segments, "verify"))
 
 
 # Batch runs (`ptp batch`, batch/): one row per input and method of a job's latest run.
