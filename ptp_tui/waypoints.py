@@ -88,10 +88,14 @@ def _check_file(path: Path) -> None:
 def _csv_rows(path: Path) -> tuple[list[str] | None, np.ndarray, list[int], int]:
     """Header (None if the first line holds numbers), rows, their line numbers, and the header's line.
 
-    The rows are parsed by numpy at once; only a file numpy refuses is read again line by line,
-    to name the line and cell that is wrong.
+    The rows are parsed at once (a large plain file by polars straight from its bytes, else by numpy); only a
+    file both refuse is read again line by line, to name the line and cell that is wrong.
     """
-    text = _text(path)
+    data = _bytes(path)
+    plain = _plain_rows(data)
+    if plain is not None:
+        return plain
+    text = _text(path, data)
     found = FIRST_LINE.search(text)
     if found is None:
         raise PtpError(f"{path}: empty file; expected a header of joint names and one waypoint per row")
@@ -122,12 +126,36 @@ NUMBER = re.compile(r"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|inf(in
 BOM = "\ufeff"
 
 
-def _text(path: Path) -> str:
-    """The file as text with one line end, without byte-order marks; not UTF-8 (UTF-16 among others) is an error."""
+def _bytes(path: Path) -> bytes:
     try:
-        data = path.read_bytes()
+        return path.read_bytes()
     except OSError as exc:
         raise PtpError(f"{path}: cannot read: {exc.strerror}") from None
+
+
+def _plain_rows(data: bytes) -> tuple[list[str] | None, np.ndarray, list[int], int] | None:
+    """The rows of a large file of plain ASCII lines (a header or numbers on the first line, then one waypoint
+    on every line) parsed straight from its bytes, as _csv_rows would (without its copies of the text); None
+    for any other file."""
+    end = data.find(b"\n")
+    if end < 0 or len(data) < LARGE or not data.isascii() or b"\r" in data:
+        return None
+    content = data[:end].decode().strip()
+    sep = _separator(content)
+    first = _split(content, sep)
+    header = None if all(_is_number(c) for c in first) else first
+    if not content or (header is not None and "" in header):
+        return None
+    start = 1 + (header is not None)  # the line of the first waypoint
+    rows = _parse_large(data, sep, len(first), start - 1)
+    lines = data.count(b"\n") + (not data.endswith(b"\n")) - (start - 1)
+    if rows is None or len(rows) != lines:  # fewer rows: blank lines, which polars skips
+        return None
+    return header, rows, list(range(start, start + len(rows))), 1
+
+
+def _text(path: Path, data: bytes) -> str:
+    """The file as text with one line end, without byte-order marks; not UTF-8 (UTF-16 among others) is an error."""
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -164,16 +192,18 @@ def _parse(body: str, sep: str | None, width: int) -> np.ndarray | None:
 LARGE = 1 << 20  # characters of a body worth importing polars for
 
 
-def _parse_large(body: str, sep: str | None, width: int) -> np.ndarray | None:
-    """A large body of plain separated numbers read by polars (the same correctly rounded bits as numpy);
-    None for anything else (comments, blank lines, quotes, a bad cell), which numpy then reads or refuses."""
+def _parse_large(body: str | bytes, sep: str | None, width: int, skip: int = 0) -> np.ndarray | None:
+    """A large body of plain separated numbers (after its first `skip` lines) read by polars (the same correctly
+    rounded bits as numpy); None for anything else (comments, blank lines, quotes, a bad cell), which numpy then
+    reads or refuses."""
     if len(body) < LARGE or sep is None:
         return None
     import polars as pl
 
     schema = {f"c{i}": pl.Float64 for i in range(width)}
     try:
-        frame = pl.read_csv(body.encode(), has_header=False, separator=sep, schema=schema, quote_char=None)
+        data = body if isinstance(body, bytes) else body.encode()
+        frame = pl.read_csv(data, has_header=False, skip_rows=skip, separator=sep, schema=schema, quote_char=None)
     except Exception:  # polars raises several types; numpy reads the body again and names what is wrong
         return None
     rows = np.ascontiguousarray(frame.to_numpy())
