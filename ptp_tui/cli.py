@@ -307,6 +307,8 @@ def check_summaries(safe: list, reports: list) -> dict[str, Any]:
 
 def echo_checks(safe: list, reports: list, source: str) -> None:
     """Print what --torque-safe changed and the verdict of every verification."""
+    if not safe and not reports:
+        return
     from ptp_tui.verify_text import format_torque_safe, format_verdict
 
     for s in safe:
@@ -656,6 +658,8 @@ app.command()(plot)
 
 def main() -> None:
     """Console entry point."""
+    # numpy's BLAS starts a thread per core at import, 0.03 s of CPU; ptp's linear algebra is on 6 x 6 matrices
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         app(prog_name="ptp")  # the same usage lines and completion variable under python -m ptp_tui
     except KeyboardInterrupt:
