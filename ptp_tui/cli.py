@@ -245,7 +245,8 @@ def plan(
         if out is not None:
             from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-            step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports, bot)))
+            run = run_parameters(bot, config, accel, tolerance, torque_safe)
+            step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run, reports, bot)))
     from ptp_tui.report import shown_segments
 
     take = None if as_json else shown_segments(trajs[0].n_segments)  # a terminal table shows a long plan's ends

@@ -33,6 +33,7 @@ RUN_COLUMNS = {
     "robot": pl.String, "robot_folder": pl.String, "config": pl.String, "accel": pl.String,
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
     "urdf_limits": pl.String,  # the sheet's gaps filled from the URDF's <limit>, e.g. "elbow: rated_torque, max_speed"
+    "tolerance": pl.String, "torque_safe": pl.Boolean,  # --tolerance as written and --torque-safe, as runs.parquet has them
 }
 # Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
 # start, duration, start position, velocity and acceleration, 7 phase durations and jerks per joint), and at the
@@ -155,13 +156,16 @@ def sample_torques(robot: Robot | None, state: Any) -> tuple[Any, Any]:
     return tau.ravel(), pl.Series(np.abs(tau / rated).ravel()).fill_nan(None)
 
 
-def run_parameters(robot: Robot, config: str | None, accel: str) -> dict[str, Any]:
+def run_parameters(
+    robot: Robot, config: str | None, accel: str, tolerance: str | None = None, torque_safe: bool = False
+) -> dict[str, Any]:
     """The RUN_COLUMNS values of a plan on `robot`: config for tabulated robots, accel for dynamic ones."""
     return {
         "robot": robot.name, "robot_folder": str(robot.folder.resolve()),
         "config": None if robot.has_dynamics else (config or robot.default_config),
         "accel": accel if robot.has_dynamics else None,
         "torque_margin": robot.torque_margin, "accel_time": robot.accel_time, "urdf_limits": robot.urdf_limits,
+        "tolerance": tolerance, "torque_safe": torque_safe,
     }
 
 

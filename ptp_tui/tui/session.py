@@ -123,7 +123,7 @@ class Run:
         """The run's results.RUN_COLUMNS values."""
         from ptp_tui.results import run_parameters
 
-        return run_parameters(self.robot, self.config, self.accel) if self.robot else {}
+        return run_parameters(self.robot, self.config, self.accel, self.tolerance, self.torque_safe) if self.robot else {}
 
 
 class Session:
