@@ -181,12 +181,14 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     each = {  # per segment, repeated on its joints' rows below
         "segment": np.arange(1, n_s + 1, dtype=np.int32),
         "vsf_o": factors[:, 0], "asf_o": factors[:, 1], "jsf_o": factors[:, 2],
+        "max_joint": names_at(traj.joint_names, traj.max_joint),
+        "v_limited_by": names_at(traj.joint_names, limiting[:, 0]),
+        "a_limited_by": names_at(traj.joint_names, limiting[:, 1]),
+        "j_limited_by": names_at(traj.joint_names, limiting[:, 2]),
         "planned_velocity": traj.planned.velocity[:, 0], "planned_acceleration": traj.planned.acceleration[:, 0],
         "start_time": traj.start_times, "duration": p.duration,
         **{col: getattr(p, field) for field, col in PROFILE_COLUMNS.items()},
     }
-    joints = {"max_joint": traj.max_joint, "v_limited_by": limiting[:, 0], "a_limited_by": limiting[:, 1],
-              "j_limited_by": limiting[:, 2]}  # per segment, a joint's index (-1: none)
     data = {
         "source": constant(source, pl.String), "method": constant(traj.method, pl.String),
         "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
@@ -196,12 +198,18 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
         "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
         "j_limit": traj.limits.jerk.ravel(),
         "vsf": traj.vsf.ravel(), "asf": traj.asf.ravel(), "jsf": traj.jsf.ravel(),
-        **{col: np.repeat(values, n_j) for col, values in each.items()},  # one copy, which polars takes as it is
-        **{col: names_at(traj.joint_names, np.repeat(index, n_j)) for col, index in joints.items()},
+        **per_row(each, n_j),
         **run_columns(run),
         **{col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()},
     }
     return framed(data, SEGMENT_SCHEMA)
+
+
+def per_row(each: dict[str, Any], n_j: int) -> dict[str, pl.Series]:
+    """Per-segment columns repeated on each of a segment's `n_j` joint rows, by one polars gather (one copy)."""
+    frame = pl.DataFrame(each, schema={c: SEGMENT_SCHEMA[c] for c in each})
+    rows = pl.Series(np.repeat(np.arange(frame.height, dtype=np.uint32), n_j))
+    return {s.name: s for s in frame.select(pl.all().gather(rows)).get_columns()}
 
 
 def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
