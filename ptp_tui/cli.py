@@ -212,7 +212,8 @@ def plan(
         if out is not None:
             from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-            step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run_parameters(bot, config, accel), reports, bot)))
+            run = run_parameters(bot, config, accel, tolerance, torque_safe)
+            step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run, reports, bot)))
     from ptp_tui.report import shown_segments
 
     take = None if as_json else shown_segments(trajs[0].n_segments)  # a terminal table shows a long plan's ends
@@ -277,6 +278,8 @@ def check_summaries(safe: list, reports: list) -> dict[str, Any]:
 
 def echo_checks(safe: list, reports: list, source: str) -> None:
     """Print what --torque-safe changed and the verdict of every verification."""
+    if not safe and not reports:
+        return
     from ptp_tui.verify_text import format_torque_safe, format_verdict
 
     for s in safe:
@@ -628,6 +631,8 @@ app.command()(plot)
 
 def main() -> None:
     """Console entry point."""
+    # numpy's BLAS starts a thread per core at import, 0.03 s of CPU; ptp's linear algebra is on 6 x 6 matrices
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         app(prog_name="ptp")  # the same usage lines and completion variable under python -m ptp_tui
     except KeyboardInterrupt:
