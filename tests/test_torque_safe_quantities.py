@@ -17,7 +17,6 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from conftest import ROOT
-
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import SegmentLimits, plan
 from ptp_tui.robot import load_robot
