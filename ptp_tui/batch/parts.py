@@ -69,18 +69,17 @@ def write_part(
     paths = table_paths(output, part)
     state = read_state(output, part)
     kept = set(state.hashes["segments"]) - set(planned) - set(drop)
-    if old_rows(paths["segments"], {s: "" for s in kept}) is None:
+    old = {table: old_rows(paths[table], kept & set(state.hashes[table])) for table in TABLES}
+    if old["segments"] is None:
         kept = set()  # their segments are lost: none of their rows is kept
     frames, own = {}, {}
     for table in TABLES:
-        keep = {s: k for s, k in state.hashes[table].items() if s in kept}
-        old = old_rows(paths[table], keep)
-        if old is None:
-            keep, old = {}, []
+        keep = {s: k for s, k in state.hashes[table].items() if s in kept and old[table] is not None}
+        rows = old[table] if keep else []
         fresh = [p.frames[table] for p in planned.values() if table in p.frames]
         hashes = {**keep, **{s: p.key for s, p in planned.items() if table in p.frames}}
         if hashes:
-            frames[paths[table]] = pl.concat([*old, *fresh]).sort("source", maintain_order=True)
+            frames[paths[table]] = pl.concat([*rows, *fresh]).sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
         runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: list(p.rows) for s, p in planned.items()}}
@@ -92,13 +91,13 @@ def write_part(
             path.unlink(missing_ok=True)  # no input needs it any more
 
 
-def old_rows(path: Path, keep: dict[str, str]) -> list[Any] | None:
-    """The rows of the `keep` sources in a part's file ([] if none are kept), None if it cannot be read."""
+def old_rows(path: Path, sources: set[str]) -> list[Any] | None:
+    """The rows of `sources` in a part's file ([] if none is asked for), None if it cannot be read."""
     import polars as pl
 
-    if not keep:
+    if not sources:
         return []
     try:
-        return [pl.read_parquet(path).filter(pl.col("source").is_in(list(keep)))]
+        return [pl.read_parquet(path).filter(pl.col("source").is_in(sorted(sources)))]
     except (OSError, pl.exceptions.PolarsError):
         return None

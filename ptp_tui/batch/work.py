@@ -6,6 +6,7 @@ This is what a worker process (local or on Dask) runs; every input's parts are w
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import datetime, timezone
@@ -84,36 +85,37 @@ def plan_together(batch: Batch, items: list[Input]) -> dict[str, Prepared]:
 
 def run_chunk(batch: Batch, items: list[Input], force: bool, fail_fast: bool = False) -> list[Outcome]:
     """Run a task's inputs: the unchanged ones are skipped, the others planned CHUNK at a time together and
-    each verified on its own; each part is rewritten once a piece is planned (at --fail-fast, up to the
-    first failure)."""
+    each verified on its own; each part is rewritten once, when its last input is planned (or the run stops
+    here: the batch was stopped, or an input failed at --fail-fast)."""
     outcomes = {} if force else done_outcomes(batch, items)
     todo = [item for item in items if item.source not in outcomes]
-    for start in range(0, len(todo), CHUNK):
-        if not run_piece(batch, todo[start : start + CHUNK], outcomes, fail_fast):
-            break
-    return [outcomes[item.source] for item in items if item.source in outcomes]
-
-
-def run_piece(batch: Batch, items: list[Input], outcomes: dict[str, Outcome], fail_fast: bool) -> bool:
-    """Plan a few inputs together, verify each, then rewrite each part they are in with them; False if the run
-    stops here (the batch was stopped, or an input failed at --fail-fast)."""
-    ready = plan_together(batch, items)
+    left = Counter(item.part for item in todo)
     planned: dict[str, dict[str, Planned]] = {}
-    going = True
-    for item in items:
-        if _stop and _stop[0].is_set():
-            going = False  # the batch was stopped: the rest of the chunk is planned by the next run
-            break
-        outcome, done = run_input(batch, item, ready.get(item.source))
-        outcomes[item.source] = outcome
-        if done is not None:
-            planned.setdefault(item.part, {})[item.source] = done
-        if fail_fast and outcome.status == "error":
-            going = False
-            break
+    for start in range(0, len(todo), CHUNK):
+        piece = todo[start : start + CHUNK]
+        ready = plan_together(batch, piece)
+        for item in piece:
+            if _stop and _stop[0].is_set():
+                return written(batch, planned, outcomes, items)  # the rest is planned by the next run
+            outcome, done = run_input(batch, item, ready.get(item.source))
+            outcomes[item.source] = outcome
+            if done is not None:
+                planned.setdefault(item.part, {})[item.source] = done
+            left[item.part] -= 1
+            if fail_fast and outcome.status == "error":
+                return written(batch, planned, outcomes, items)
+            if not left[item.part] and item.part in planned:
+                write_part(batch.job.output, item.part, planned.pop(item.part), before_rename=holds_lock)
+    return written(batch, planned, outcomes, items)
+
+
+def written(
+    batch: Batch, planned: dict[str, dict[str, Planned]], outcomes: dict[str, Outcome], items: list[Input]
+) -> list[Outcome]:
+    """Write the parts still holding planned inputs; the outcomes of the task's inputs that ran, in their order."""
     for part, inputs in planned.items():
         write_part(batch.job.output, part, inputs, before_rename=holds_lock)
-    return going
+    return [outcomes[item.source] for item in items if item.source in outcomes]
 
 
 def run_input(batch: Batch, item: Input, ready: Prepared | None = None) -> tuple[Outcome, Planned | None]:

@@ -1,7 +1,7 @@
 """A rerun that skips every input against the run that plans them: `ptp batch` whole-process, in one call.
 
-A rerun checks every part of every input it skips (each footer, its content hash and the sizes
-its segments part recorded) before it skips it. Measured with farm-bench, pair by pair: the
+A rerun checks every input it skips before it skips it (each part file's footer read once: every
+table the input needs holds it from its content hash). Measured with farm-bench, pair by pair: the
 skipping rerun (A) against a `--force` run that plans and writes everything again (B), on the
 same generated UR5e inputs (coupled accelerations), verified unless --no-verify, samples at --rate Hz;
 an input that fails verification is planned again by every rerun. The ratio A/B is the share of a
