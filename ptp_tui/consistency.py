@@ -13,7 +13,7 @@ import numpy as np
 import polars as pl
 
 from ptp_tui.errors import PtpError
-from ptp_tui.results import SAMPLE_SCHEMA, VERIFY_SCHEMA
+from ptp_tui.results import SAMPLE_SCHEMA, VERIFY_SCHEMA, same_type
 
 TIME_SNAP = 1e-9  # s per s of motion: a written time this close to a phase boundary is that boundary
 
@@ -23,7 +23,7 @@ def check_columns(frame: pl.DataFrame, schema: dict[str, Any], path: Path) -> No
     missing = [c for c in schema if c not in frame.columns]
     if missing:
         raise PtpError(f"{path}: missing column(s) {', '.join(missing)}; plan it again")
-    wrong = [c for c in schema if frame.schema[c] != schema[c]]
+    wrong = [c for c in schema if not same_type(frame.schema[c], schema[c])]
     if wrong:
         raise PtpError(f"{path}: column(s) {', '.join(wrong)} not of the {path.stem.split('-')[0]} schema's type; plan it again")
 
