@@ -6,8 +6,11 @@ segments (benchlib.random_path, paper6's configuration C limits); ruckig plans t
 under the same limits in a Python loop (inputs built and `Ruckig.calculate` called once per
 segment), in this process, its start-up not counted. Also a verified plan (2,000 segments, every
 limit checked along the motion) and, for each size that finishes in reasonable time, the same
-command on an earlier commit (`--baseline`, default main) in the same run. CPU seconds (user +
-system) of the best of `--repeats` runs; the ratio is ptp_tui / ruckig (< 1: ptp_tui is faster).
+command on an earlier commit (`--baseline`, default main) in the same run. Both codes run
+compiled to bytecode, as installed. Each round runs this checkout, the baseline and ruckig once
+(`--repeats` rounds, interleaved, so that a busy spell of a shared machine falls on all three);
+CPU seconds (user + system) of each one's best round; the ratio is ptp_tui / ruckig (< 1: ptp_tui
+is faster).
 
     python tests/benchmarks/bench_plan_scale.py [--repeats 3] [--baseline REF] [--json PATH]
 """
@@ -20,10 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from benchlib import ruckig_durations, ruckig_inputs, random_path, report
+from benchlib import ROOT, ruckig_durations, ruckig_inputs, random_path, report
 from ptp_tui.robot import load_robot
 from ptp_tui.limits import tabulated_limits
-from wholeprocess import best, checkout, options
+from wholeprocess import checkout, compile_bytecode, options, run
 
 SIZES = (20_000, 200_000)
 VERIFIED = 2_000  # segments of the verified plan (1 kHz checks of ~2,500 s of motion)
@@ -46,6 +49,7 @@ def megabytes(path: Path) -> float:
 def main() -> None:
     args = options(__doc__)
     rows = []
+    compile_bytecode(ROOT)
     with tempfile.TemporaryDirectory() as folder, checkout(args.baseline) as old:
         tmp = Path(folder)
         for n in (*SIZES, VERIFIED):
@@ -55,11 +59,17 @@ def main() -> None:
             np.savetxt(csv, points, delimiter=",", header="J1,J2,J3,J4,J5,J6", comments="", fmt="%.17g")
             command = ["plan", str(csv), "-r", "paper6", "--rate", "0", "--out", str(tmp / f"out_{n}")]
             command += [] if verified else ["--no-verify"]
-            new = best(command, args.repeats)
-            size = megabytes(tmp / f"out_{n}" / "segments.parquet")
-            base = best(command, 1, old) if n <= BASELINE_UP_TO else None
-            base_size = megabytes(tmp / f"out_{n}" / "segments.parquet") if base else None
-            peer = ruckig_seconds(points)
+            news, bases, peers, size, base_size = [], [], [], None, None
+            for _ in range(args.repeats):
+                news.append(run(command))
+                size = megabytes(tmp / f"out_{n}" / "segments.parquet")
+                if n <= BASELINE_UP_TO:
+                    bases.append(run(command, old))
+                    base_size = megabytes(tmp / f"out_{n}" / "segments.parquet")
+                peers.append(ruckig_seconds(points))
+            new = min(news, key=lambda r: r["cpu"])
+            base = min(bases, key=lambda r: r["cpu"]) if bases else None
+            peer = min(peers)
             rows.append({
                 "command": "plan, verified" if verified else "plan --no-verify", "segments": n,
                 "ptp_tui_cpu_s": new["cpu"], "ptp_tui_wall_s": new["wall"], "peak_rss_mib": new["rss_mib"],
@@ -72,7 +82,7 @@ def main() -> None:
     columns = {"command": "", "segments": ",", "ptp_tui_cpu_s": ".2f", "ptp_tui_wall_s": ".2f", "peak_rss_mib": ".0f",
                "segments_mb": ".1f", "baseline_segments_mb": ".1f",
                "ruckig_loop_cpu_s": ".2f", "ratio_to_ruckig": ".2f", "baseline_cpu_s": ".2f", "speed-up": ".1f"}
-    title = f"ptp plan, whole process, against ruckig's Python loop and {args.baseline} (CPU s, best of {args.repeats})"
+    title = f"ptp plan, whole process, against ruckig's Python loop and {args.baseline} (CPU s, best of {args.repeats} interleaved rounds)"
     report("plan_scale", title, rows, columns, {"baseline": args.baseline}, args.json)
 
 

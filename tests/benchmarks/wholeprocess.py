@@ -43,15 +43,22 @@ def best(args: list[str], repeats: int, code: Path | None = None) -> dict[str, f
     return min((run(args, code) for _ in range(repeats)), key=lambda r: r["cpu"])
 
 
+def compile_bytecode(code: Path) -> None:
+    """Compile `code`/ptp_tui to bytecode, as installing a package does: a run then loads it instead of
+    compiling every module again (which PYTHONDONTWRITEBYTECODE, set on this machine, would make it do)."""
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(code / "ptp_tui")], check=True, stdout=subprocess.DEVNULL)
+
+
 @contextlib.contextmanager
 def checkout(ref: str) -> Iterator[Path]:
-    """The files of commit `ref` (git archive) in a temporary folder, removed afterwards."""
+    """The files of commit `ref` (git archive), compiled, in a temporary folder, removed afterwards."""
     with tempfile.TemporaryDirectory(prefix="ptp-baseline-") as folder:
         archive = Path(folder) / "code.tar"
         with open(archive, "wb") as out:
             subprocess.run(["git", "archive", ref], cwd=ROOT, stdout=out, check=True)
         with tarfile.open(archive) as tar:
             tar.extractall(folder, filter="data")
+        compile_bytecode(Path(folder))
         yield Path(folder)
 
 
