@@ -36,10 +36,10 @@ CHUNK = 65536  # samples evaluated at once when checking torque
 # Ways of slowing a segment by one number f: (c, powers) multiplies its (v, a, j) limits by (c f^p_v, f^p_a, f^p_j).
 # A time scaling; acceleration and jerk alone (the velocity kept); and the acceleration alone (the jerk kept) at a
 # few velocity factors c, since friction and Coriolis torques fall with the speed and leave more for accelerating.
-SPEEDS = (1.0, 0.85, 0.7)
-WAYS = ((1.0, (1, 2, 3)), (1.0, (0, 2, 3)), *((c, (0, 1, 0)) for c in SPEEDS))
-RAISE_ORDER = (2, 0, 1)  # jerk, velocity, acceleration: the order `_raise` frees the factors in
 Way = tuple[float, tuple[int, int, int]]
+SPEEDS = (1.0, 0.85, 0.7)
+WAYS: tuple[Way, ...] = ((1.0, (1, 2, 3)), (1.0, (0, 2, 3)), *((c, (0, 1, 0)) for c in SPEEDS))
+RAISE_ORDER = (2, 0, 1)  # jerk, velocity, acceleration: the order `_raise` frees the factors in
 TORQUE_SHARES = (1.0 - 1e-3, 0.99)  # of rated torque: what candidate segments may use, leaving room between samples
 
 
@@ -134,7 +134,7 @@ def _search(
 
     It samples only inside and around the phases (no rate grid), which scale with f, so
     a segment 100 times slower costs no more to check. A segment for which no f down
-    to SMALLEST passes gets factors of zero.
+    to SMALLEST passes gets an acceleration factor of zero.
     """
     def passes(f: np.ndarray, active: np.ndarray) -> np.ndarray:
         return _passes(robot, traj, limits, _factors(f, way, active), rated, active)
