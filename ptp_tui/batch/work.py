@@ -1,6 +1,7 @@
-"""The work of a batch on a chunk of inputs: planned together, then each verified and written on its own.
+"""The work of a batch on one task: its inputs planned CHUNK at a time together, each verified on its own,
+and each part they belong to rewritten once (batch/parts.py), atomically.
 
-This is what a worker process (local or on Dask) runs; every input's parts are written atomically.
+This is what a worker process (local or on Dask) runs.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from ptp_tui.batch.resume import content_key, done_outcomes
 from ptp_tui.batch.workers import _stop, holds_lock
 from ptp_tui.errors import PtpError
 
-CHUNK = 16  # inputs read and planned together (planner.plan_many), verified one by one, then written
+CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified one by one
 
 
 def chunks(items: tuple[Input, ...] | list[Input], fail_fast: bool) -> Iterator[list[Input]]:

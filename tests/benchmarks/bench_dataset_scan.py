@@ -5,7 +5,7 @@ no samples, so the build is quick): one with this checkout's `ptp batch`, one wi
 --baseline (git archive, as wholeprocess.py runs it). Then times, whole-process with farm-bench
 (pair by pair, the earlier layout as B), a fresh `python` reading every row and column of
 `segments*.parquet` and of `runs*.parquet` by one glob with polars (`pl.scan_parquet(glob).collect()`),
-and with DuckDB (`duckdb.read_parquet(glob).fetchnumpy()`) if it is installed. Prints the file
+and with DuckDB (`CREATE TABLE t AS SELECT * FROM read_parquet(glob)`) if it is installed. Prints the file
 counts, the build times, and farm-bench's figures with the ratio A/B.
 
     python tests/benchmarks/bench_dataset_scan.py [--inputs 10000] [--baseline 5bddf59] [--runs 5]
@@ -27,7 +27,8 @@ from wholeprocess import FROM, checkout
 
 READERS = {  # each reads every row and column of the files its one glob (argv[1]) names
     "polars": "import sys, polars as pl; print(pl.scan_parquet(sys.argv[1]).collect().height)",
-    "duckdb": "import sys, duckdb; print(len(duckdb.read_parquet(sys.argv[1]).fetchnumpy()['source']))",
+    "duckdb": "import sys, duckdb; duckdb.execute('CREATE TABLE t AS SELECT * FROM read_parquet(?)', sys.argv[1:]); "
+              "print(duckdb.sql('SELECT count(*) FROM t').fetchall())",
 }
 TABLES = ("segments", "runs")
 
