@@ -245,7 +245,8 @@ def prepare(job: Job) -> Batch:
         "verify": job.verify, "degrees": job.degrees, "torque_safe": job.torque_safe,
     }
     fingerprint = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()
-    return Batch(job, robot.folder, expand_inputs(job), fingerprint, run_parameters(robot, job.config, job.accel, job.tolerance, job.torque_safe))
+    run = run_parameters(robot, job.config, job.accel, job.tolerance, job.torque_safe)
+    return Batch(job, robot.folder, expand_inputs(job), fingerprint, run)
 
 
 def robot_digest(folder: Path) -> str:
