@@ -210,19 +210,19 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
     limits = SegmentLimits(*(x * safe.factors[:, i : i + 1] for i, x in enumerate(limits.quantities())))
     rated = np.array([j.rated_torque for j in robot.joints])
     for share in TORQUE_SHARES:
-        accept = torque_within(robot, share)
-        traj = plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory, accept)
+        traj = plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
+                               torque_usage(robot, share))
         if np.all(torque_use(robot, traj, rated) <= 1.0 + TOLERANCE):
             return traj
     return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
-                           lambda state: False)
+                           lambda state: np.inf)
 
 
-def torque_within(robot: Robot, share: float) -> Callable[[State], bool]:
-    """A check that every joint's inverse-dynamics torque (with friction) stays within `share` of rated torque."""
+def torque_usage(robot: Robot, share: float) -> Callable[[State], float]:
+    """The largest share of `share` x rated torque any joint's inverse-dynamics torque (with friction) uses."""
     allowed = share * np.array([j.rated_torque for j in robot.joints])
 
-    def accept(state: State) -> bool:
-        return bool(np.all(np.abs(joint_torques(robot, state)) <= allowed))
+    def usage(state: State) -> float:
+        return float(np.max(np.abs(joint_torques(robot, state)) / allowed, initial=0.0))
 
-    return accept
+    return usage

@@ -21,7 +21,7 @@ def full_trials(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every trial solves both of its segments (the search as it was before the shortcut)."""
     original = through.PassingSearch.trial
 
-    def trial(self, k, i, q, v, a, beat=np.inf):
+    def trial(self, k, i, q, v, a, beat=np.inf, floor=0.0):
         return original(self, k, i, q, v, a)
 
     monkeypatch.setattr(through.PassingSearch, "trial", trial)

@@ -82,17 +82,19 @@ class Motions:
 
 
 def integrate(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, t: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Phase start times and states (…, m + 1) of constant-jerk phases `t`, `j` (…, m) from (p0, v0, a0)."""
-    m = t.shape[-1]
-    shape = t.shape[:-1] + (m + 1,)
-    times, p, v, a = (np.zeros(shape) for _ in range(4))
-    p[..., 0], v[..., 0], a[..., 0] = p0, v0, a0
-    for i in range(m):
-        h, jerk = t[..., i], j[..., i]
-        times[..., i + 1] = times[..., i] + h
-        p[..., i + 1] = p[..., i] + h * (v[..., i] + h * (a[..., i] / 2.0 + h * jerk / 6.0))
-        v[..., i + 1] = v[..., i] + h * (a[..., i] + h * jerk / 2.0)
-        a[..., i + 1] = a[..., i] + h * jerk
+    """Phase start times and states (…, m + 1) of constant-jerk phases `t`, `j` (…, m) from (p0, v0, a0).
+
+    Each state is the previous one plus its phase's change, summed in phase order (a cumulative
+    sum per quantity: the same rounding as stepping through the phases one by one).
+    """
+
+    def run(first: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        return np.cumsum(np.concatenate([np.broadcast_to(first, steps.shape[:-1])[..., None], steps], axis=-1), axis=-1)
+
+    times = run(np.zeros(t.shape[:-1]), t)
+    a = run(a0, t * j)
+    v = run(v0, t * (a[..., :-1] + t * j / 2.0))
+    p = run(p0, t * (v[..., :-1] + t * (a[..., :-1] / 2.0 + t * j / 6.0)))
     return times, p, v, a
 
 

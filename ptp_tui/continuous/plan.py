@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
 
 from ptp_tui.continuous.motion import ContinuousTrajectory
-from ptp_tui.continuous.through import plan_through
+from ptp_tui.continuous.through import Usage, plan_through
 from ptp_tui.continuous.zone import Zone, plan_zone
 from ptp_tui.errors import PtpError
-from ptp_tui.planner import SegmentLimits, State, Trajectory, check_waypoints, plan
+from ptp_tui.planner import SegmentLimits, Trajectory, check_waypoints, plan
 
 BLENDS = ("through", "zone")
 
@@ -23,7 +21,7 @@ def plan_continuous(
     blend: str = "through",
     zone: Zone | None = None,
     base: Trajectory | None = None,
-    accept: Callable[[State], bool] | None = None,
+    usage: Usage | None = None,
 ) -> ContinuousTrajectory:
     """A continuous trajectory through `waypoints` (n_points, n_joints) under per-segment `limits`.
 
@@ -41,7 +39,7 @@ def plan_continuous(
     if blend == "zone" and zone is None:
         raise PtpError("zone blending needs a tolerance (rad per joint, or a fraction of the segment)")
     if blend == "through":
-        return plan_through(base, limits, bounds, accept)
-    shifted = plan_through(base, limits, bounds, accept, zone.allowed(waypoints))
-    rounded = plan_zone(base, limits, bounds, zone, accept)
+        return plan_through(base, limits, bounds, usage)
+    shifted = plan_through(base, limits, bounds, usage, zone.allowed(waypoints))
+    rounded = plan_zone(base, limits, bounds, zone, usage)
     return rounded if rounded.total_time < shifted.total_time else shifted

@@ -30,10 +30,26 @@ SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's 
 GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
-SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+COARSE = 33  # instants per segment at which a `usage` check (torque) first sees a candidate motion
+SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
+CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
 PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
+Usage = Callable[[State], float]  # the largest share of its allowance a motion uses at its samples; 1 or less passes
+
+
+def approved(usage: Usage | None, states: Callable[[int], State]) -> bool:
+    """Whether `usage` passes a motion seen at `states(n)` (n instants across it, and its phase boundaries).
+
+    First at `COARSE` instants; a usage clear of the limit (at most `CLEAR`) passes, one over it
+    fails, and in between the motion is looked at again at `SAMPLES` instants, which include the
+    coarse ones. What is kept is confirmed at verification's samples above this package.
+    """
+    if usage is None:
+        return True
+    coarse = usage(states(COARSE))
+    return coarse <= CLEAR or (coarse <= 1.0 and usage(states(SAMPLES)) <= 1.0)
 
 
 @dataclass(frozen=True)
@@ -44,10 +60,10 @@ class Piece:
     t: np.ndarray
     j: np.ndarray
 
-    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> State:
-        """The motion from (p0, v0, a0) at every phase boundary of every joint and `SAMPLES` instants between."""
+    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, count: int) -> State:
+        """The motion from (p0, v0, a0) at every phase boundary of every joint and `count` instants between."""
         motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, SAMPLES), motion.phase_states[0].ravel()]))
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), motion.phase_states[0].ravel()]))
         return State(*motion.at(0, tau))
 
 
@@ -63,14 +79,14 @@ class SegmentSolver:
         waypoints: np.ndarray,
         limits: SegmentLimits,
         position_limits: tuple[np.ndarray, np.ndarray],
-        accept: Callable[[State], bool] | None = None,
+        usage: Usage | None = None,
     ):
         import ruckig
 
         self.ruckig = ruckig
         self.limits = limits
         self.low, self.high = position_limits
-        self.accept = accept
+        self.usage = usage
         n_j = waypoints.shape[1]
         self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
         self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
@@ -117,8 +133,8 @@ class SegmentSolver:
         return piece if self.approves(piece, *start) else None
 
     def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
-        """Whether the `accept` check (if any) approves the piece's motion from (p0, v0, a0)."""
-        return self.accept is None or self.accept(piece.samples(p0, v0, a0))
+        """Whether the `usage` check (if any) passes the piece's motion from (p0, v0, a0)."""
+        return approved(self.usage, lambda count: piece.samples(p0, v0, a0, count))
 
 
 def without_slivers(t: np.ndarray) -> np.ndarray:
@@ -267,18 +283,22 @@ class PassingSearch:
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
-    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf) -> float:
+    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floor: float = 0.0) -> float:
         """Time of the two segments around waypoint k with joint i passing it at (q, v, a); inf where it cannot beat `beat`.
 
-        Segment k takes at least every other joint's own minimum time, which joint i's state does
-        not change (less `SLACK`, for the rest motions' and ruckig's own rounding): if segment k-1
-        with that bound already reaches `beat`, segment k is not solved.
+        Segment k takes at least `floor` (`floor_after`): if segment k-1 with that already
+        reaches `beat`, segment k is not solved.
         """
         here = self.with_state(k, i, q, v, a)
         before = self.estimate(k - 1, self.state(k - 1), here)
-        if before + np.delete(self.own[k], i).max(initial=0.0) * (1.0 - SLACK) >= beat:
+        if before + floor >= beat:
             return np.inf
         return before + self.estimate(k, here, self.state(k + 1))
+
+    def floor_after(self, k: int, i: int) -> float:
+        """A lower bound on segment k whatever joint i's state at waypoint k: every other joint's own minimum
+        time, which that state does not change (less `SLACK`, for the rest motions' and ruckig's own rounding)."""
+        return float(np.delete(self.own[k], i).max(initial=0.0)) * (1.0 - SLACK)
 
     def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
         """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
@@ -305,6 +325,7 @@ class PassingSearch:
         low, high, now, point = self.line(k, i, line)
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
+        floor = self.floor_after(k, i)
         tried: set[float] = set()
 
         def consider(x: float) -> None:
@@ -312,7 +333,7 @@ class PassingSearch:
             x = float(min(max(x, low), high))
             if x not in tried:
                 tried.add(x)
-                time = self.trial(k, i, *point(x), best_time)
+                time = self.trial(k, i, *point(x), best_time, floor)
                 if time < best_time:
                     best_time, best_x = time, x
 
@@ -354,18 +375,18 @@ def plan_through(
     base: Trajectory,
     limits: SegmentLimits,
     position_limits: tuple[np.ndarray, np.ndarray],
-    accept: Callable[[State], bool] | None = None,
+    usage: Usage | None = None,
     allowed: np.ndarray | None = None,
 ) -> ContinuousTrajectory:
     """The fastest motion the search finds that passes exactly through `base`'s waypoints, at rest at both ends.
 
     `base` is the point-to-point trajectory it starts from and is never slower than;
-    `accept`, if given, must approve every segment motion (the torque check). With `allowed`
+    `usage`, if given, must pass every segment motion (the torque check, see `approved`). With `allowed`
     (n_points, n_joints) rad, the search then also moves each passing position within it of its
     waypoint: a zone plan whose segments follow each other.
     """
     waypoints = base.waypoints
-    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base)
+    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, usage), base)
     search.run()
     if allowed is not None:
         search.allowed = allowed

@@ -15,18 +15,16 @@ on the tolerance, a larger tolerance can only allow more overlap: never a slower
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
 from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, peaks
-from ptp_tui.continuous.through import PassingSearch, SegmentSolver
+from ptp_tui.continuous.through import PassingSearch, SegmentSolver, Usage, approved
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 
 LEVELS = 64  # overlap steps per corner, each 1/LEVELS of half the shorter segment
 SAMPLES = 65  # instants across the overlap where the closest approach is looked for
-DENSE = 257  # instants across the overlap at which an `accept` check (torque) sees the blend
 COINCIDE = 1e-8  # s: phase boundaries of two blended motions closer than this count as simultaneous
 
 
@@ -88,15 +86,15 @@ def plan_zone(
     limits: SegmentLimits,
     position_limits: tuple[np.ndarray, np.ndarray],
     zone: Zone,
-    accept: Callable[[State], bool] | None = None,
+    usage: Usage | None = None,
 ) -> ContinuousTrajectory:
     """Blend the corners of `base`'s waypoints within `zone`, each segment rest-to-rest, the overlaps summed."""
     waypoints = base.waypoints
     allowed = zone.allowed(waypoints)
-    rest = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base).motions()
+    rest = PassingSearch(SegmentSolver(waypoints, limits, position_limits, usage), base).motions()
     overlap, passing = np.zeros(base.n_segments + 1), np.zeros(base.n_segments + 1)
     for k in range(1, base.n_segments):
-        overlap[k], passing[k] = corner(rest, k, limits, position_limits, allowed[k], accept)
+        overlap[k], passing[k] = corner(rest, k, limits, position_limits, allowed[k], usage)
     starts = np.concatenate([[0.0], np.cumsum(rest.duration[:-1] - overlap[1:-1])]) if base.n_segments else np.zeros(0)
     motions = Motions(starts, rest.duration, rest.p0, rest.v0, rest.a0, rest.t, rest.j)
     times = np.concatenate([[0.0], starts[1:] + passing[1:-1], motions.end[-1:]]) if base.n_segments else np.zeros(1)
@@ -117,12 +115,12 @@ def corner(
     limits: SegmentLimits,
     position_limits: tuple[np.ndarray, np.ndarray],
     allowed: np.ndarray,
-    accept: Callable[[State], bool] | None,
+    usage: Usage | None,
 ) -> tuple[float, float]:
     """The overlap of segments k-1 and k, and the passing time after segment k's start.
 
     The largest overlap on the ladder whose summed motion keeps every limit, passes
-    within `allowed` and (if given) is accepted by `accept`; no overlap if none is.
+    within `allowed` and (if given) passes `usage` (see `approved`); no overlap if none is.
     """
     half = 0.5 * min(rest.duration[k - 1], rest.duration[k])
     overlaps = half * np.arange(LEVELS, 0, -1) / LEVELS
@@ -140,7 +138,7 @@ def corner(
     closest = ratio.argmin(axis=1)
     for i in np.flatnonzero(ratio[np.arange(overlaps.size), closest] <= 1.0):
         o = overlaps[i]
-        if accept is None or accept(blend_state(rest, k, np.full(DENSE, o), np.linspace(0.0, o, DENSE))):
+        if approved(usage, lambda count: blend_state(rest, k, np.full(count, o), np.linspace(0.0, o, count))):
             return float(o), float(tau[i, closest[i]])
     return 0.0, 0.0
 
