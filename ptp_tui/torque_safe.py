@@ -20,12 +20,12 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ptp_tui.continuous import ContinuousTrajectory, Zone, plan_continuous
+from ptp_tui.continuous import CLEAR, ContinuousTrajectory, Zone, plan_continuous
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import METHODS, SegmentLimits, State, Trajectory, plan
 from ptp_tui.robot import Robot
-from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
+from ptp_tui.verify import EDGE, RATE, TOLERANCE, check_times, joint_torques
 
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
@@ -199,7 +199,7 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
     With a dynamic model the search starts from the torque-safe point-to-point
     trajectory, plans each segment under the limits that one slowed it to, and accepts
     only segments within a share (`TORQUE_SHARES`) of rated torque. The result is then
-    confirmed with verification's own samples and torque model (`torque_use`):
+    confirmed with verification's own samples and torque model (`within_rated`):
     if any sample exceeds rated torque the search runs again at the next, smaller share, and
     if none passes, the torque-safe point-to-point motion (which passed that check) is kept.
     """
@@ -212,10 +212,39 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
     for share in TORQUE_SHARES:
         traj = plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
                                torque_usage(robot, share))
-        if np.all(torque_use(robot, traj, rated) <= 1.0 + TOLERANCE):
+        if within_rated(robot, traj, rated):
             return traj
     return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
                            lambda state: np.inf)
+
+
+QUICK = 65  # instants per segment at which a continuous plan's torque is confirmed first (`within_rated`)
+
+
+def within_rated(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) -> bool:
+    """Whether `traj` stays within rated torque at verification's samples (`torque_use`).
+
+    Quickly first (`quick_torque_use`); verification's samples are then looked at only in the
+    segments that come within 1 - `CLEAR` of rated torque there: between the quick samples torque
+    rose at most 0.11 % of rated on a 500-waypoint UR5e plan (`tests/test_continuous_speed.py`).
+    """
+    quick = quick_torque_use(robot, traj, rated)
+    close = np.flatnonzero(quick > CLEAR)
+    return bool(np.all(quick <= 1.0 + TOLERANCE)) and (
+        not close.size or bool(np.all(torque_use(robot, traj, rated, (RATE,), close) <= 1.0 + TOLERANCE))
+    )
+
+
+def quick_torque_use(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) -> np.ndarray:
+    """Per segment, the largest |torque| / rated at `QUICK` instants across it and both sides of every phase
+    boundary (where Coulomb friction changes sign), (n_segments,)."""
+    bounds = traj.phase_times()
+    grid = traj.start_times[:, None] + traj.durations[:, None] * np.linspace(0.0, 1.0, QUICK)
+    t = np.unique(np.clip(np.concatenate([grid.ravel(), bounds - EDGE, bounds + EDGE]), 0.0, traj.total_time))
+    use = np.zeros(traj.n_segments)
+    for part in np.array_split(t, -(-t.size // CHUNK)):  # in chunks, as in torque_use
+        np.maximum.at(use, traj.segment_at(part), (np.abs(joint_torques(robot, traj.evaluate(part))) / rated).max(axis=1))
+    return use
 
 
 def torque_usage(robot: Robot, share: float) -> Callable[[State], float]:

@@ -8,7 +8,7 @@ The robot's rated torque is brought in from above (`ptp_tui.torque_safe.plan_on_
 
 from ptp_tui.continuous.motion import ContinuousTrajectory, Motions
 from ptp_tui.continuous.plan import BLENDS, plan_continuous
-from ptp_tui.continuous.through import MARGIN
+from ptp_tui.continuous.through import CLEAR, MARGIN
 from ptp_tui.continuous.zone import Zone, parse_zone
 
-__all__ = ["BLENDS", "MARGIN", "ContinuousTrajectory", "Motions", "Zone", "parse_zone", "plan_continuous"]
+__all__ = ["BLENDS", "CLEAR", "MARGIN", "ContinuousTrajectory", "Motions", "Zone", "parse_zone", "plan_continuous"]

@@ -1,0 +1,86 @@
+"""The continuous plan's cheaper torque checks decide as the full ones would (issues 12 and 15).
+
+The search looks at a candidate at 33 instants first and at 257 only near the limit, and the
+finished plan is confirmed at a quick set of samples first and at verification's own samples
+only in segments near rated torque. Held here: torque between the quick samples rises far less
+than the margin that lets a segment skip the full look (so the quick confirmation says what the
+full one says), the coarse instants are among the fine ones, and plans on random paths verify.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import ROOT
+from ptp_tui.api import plan_robot
+from ptp_tui.continuous import CLEAR
+from ptp_tui.continuous.through import COARSE, SAMPLES, Piece, approved
+from ptp_tui.limits import segment_limits
+from ptp_tui.planner import State
+from ptp_tui.torque_safe import quick_torque_use, torque_use, within_rated
+from ptp_tui.verify import TOLERANCE, verify
+from ptp_tui.waypoints import read_waypoints
+from test_through_optimum import EXAMPLES, ROBOTS, mixed_paths
+
+DYNAMIC = sorted(name for name, robot in ROBOTS.items() if robot.has_dynamics)
+
+
+@pytest.fixture(scope="module")
+def ur5e():
+    return ROBOTS["ur5e"]
+
+
+@pytest.fixture(scope="module")
+def ur5e_500(ur5e) -> np.ndarray:
+    """The first 500 waypoints of jobs/generated/ur5e_*.csv in file order (as bench_continuous_scale.py plans)."""
+    files = sorted((ROOT / "jobs" / "generated").glob("ur5e_*.csv"))
+    points = [read_waypoints(f, ur5e.joint_names, ur5e.position_limits).positions for f in files]
+    return np.vstack(points)[:500]
+
+
+def rated_of(robot) -> np.ndarray:
+    return np.array([j.rated_torque for j in robot.joints])
+
+
+@pytest.mark.parametrize("name", DYNAMIC)
+@settings(max_examples=max(3, EXAMPLES // 10), deadline=None)
+@given(data=st.data())
+def test_quick_torque_samples_miss_far_less_than_the_margin(name, data):
+    robot = ROBOTS[name]
+    waypoints = data.draw(mixed_paths(robot, 6))
+    traj = plan_robot(robot, waypoints, "continuous")
+    rated = rated_of(robot)
+    full, quick = torque_use(robot, traj, rated), quick_torque_use(robot, traj, rated)
+    assert np.all(full - quick <= 0.1 * (1.0 - CLEAR))
+    assert within_rated(robot, traj, rated) == bool(np.all(full <= 1.0 + TOLERANCE))
+    assert verify(traj, robot, segment_limits(robot, waypoints)).ok
+
+
+def test_a_500_waypoint_plan_is_confirmed_like_the_full_check(ur5e, ur5e_500):
+    """The figure quoted in `torque_safe.within_rated`: at most 0.11 % of rated torque between quick samples."""
+    traj = plan_robot(ur5e, ur5e_500, "continuous")
+    rated = rated_of(ur5e)
+    full, quick = torque_use(ur5e, traj, rated), quick_torque_use(ur5e, traj, rated)
+    assert (full - quick).max() <= 0.0012
+    assert full.max() <= 1.0 + TOLERANCE and within_rated(ur5e, traj, rated)
+
+
+def test_the_coarse_look_is_part_of_the_fine_one():
+    """A coarse usage over the limit means the fine one is over it too: the coarse instants are fine instants."""
+    rng = np.random.default_rng(5)
+    piece = Piece(0.7312, rng.random((3, 7)) * 0.1, rng.normal(size=(3, 7)))
+    seen: dict[int, np.ndarray] = {}
+    zero = np.zeros(3)
+
+    def states(count: int) -> State:
+        seen[count] = piece.samples(zero, zero, zero, count)
+        return seen[count]
+
+    for coarse in (0.5, 0.99, 1.5):
+        seen.clear()
+        calls = []
+        approved(lambda state: calls.append(len(state.q)) or (coarse if len(calls) == 1 else 1.0), states)
+        assert len(calls) == (1 if coarse <= CLEAR or coarse > 1.0 else 2)
+    coarse_q, fine_q = seen[COARSE].q, states(SAMPLES).q
+    assert all(np.any(np.all(fine_q == row, axis=1)) for row in coarse_q)
