@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from conftest import ROOT
 from ptp_tui.api import plan_robot
-from ptp_tui.continuous import CLEAR
+from ptp_tui.continuous import CLEAR, Motions
 from ptp_tui.continuous.through import COARSE, SAMPLES, Piece, approved
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import State
@@ -69,12 +69,13 @@ def test_a_500_waypoint_plan_is_confirmed_like_the_full_check(ur5e, ur5e_500):
 def test_the_coarse_look_is_part_of_the_fine_one():
     """A coarse usage over the limit means the fine one is over it too: the coarse instants are fine instants."""
     rng = np.random.default_rng(5)
-    piece = Piece(0.7312, rng.random((3, 7)) * 0.1, rng.normal(size=(3, 7)))
-    seen: dict[int, np.ndarray] = {}
-    zero = np.zeros(3)
+    t = rng.random((1, 3, 7)) * 0.1
+    zero = np.zeros((1, 3))
+    piece = Piece(Motions(np.zeros(1), t.sum(axis=2).max(axis=1), zero, zero, zero, t, rng.normal(size=(1, 3, 7))))
+    seen: dict[int, State] = {}
 
     def states(count: int) -> State:
-        seen[count] = piece.samples(zero, zero, zero, count)
+        seen[count] = piece.samples(count)
         return seen[count]
 
     for coarse in (0.5, 0.99, 1.5):

@@ -54,17 +54,25 @@ def approved(usage: Usage | None, states: Callable[[int], State]) -> bool:
 
 @dataclass(frozen=True)
 class Piece:
-    """One segment's exact motion: its duration and per-joint phase durations and jerks (n_joints, 7)."""
+    """One segment's exact motion from its start state: a `Motions` of one segment, starting at 0."""
 
-    duration: float
-    t: np.ndarray
-    j: np.ndarray
+    motion: Motions
 
-    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, count: int) -> State:
-        """The motion from (p0, v0, a0) at every phase boundary of every joint and `count` instants between."""
-        motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), motion.phase_states[0].ravel()]))
-        return State(*motion.at(0, tau))
+    @classmethod
+    def of(cls, motions: Motions, k: int) -> Piece:
+        """Segment k of `motions`, on its own."""
+        one = slice(k, k + 1)
+        m = motions
+        return cls(Motions(np.zeros(1), m.duration[one], m.p0[one], m.v0[one], m.a0[one], m.t[one], m.j[one]))
+
+    @property
+    def duration(self) -> float:
+        return float(self.motion.duration[0])
+
+    def samples(self, count: int) -> State:
+        """The motion at every phase boundary of every joint and `count` instants between."""
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), self.motion.phase_states[0].ravel()]))
+        return State(*self.motion.at(0, tau))
 
 
 class SegmentSolver:
@@ -120,21 +128,20 @@ class SegmentSolver:
             return None
         profiles = self.out.profiles[0]
         t = without_slivers(np.array([p.t for p in profiles]))
-        j = np.array([p.j for p in profiles])
-        j = exact_jerks(*start, t, j, end)
-        if j is None:
+        motion = exact_motion(start, self.out.duration, t, np.array([p.j for p in profiles]), end)
+        if motion is None:
             return None
-        _, p, v, a = integrate(*start, t, j)
-        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, j)
+        _, p, v, a = (x[0] for x in motion.phase_states)
+        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, motion.j[0])
         limits = tuple(x[k] for x in self.limits.quantities())
         if not found.within(limits, self.low, self.high).all():
             return None
-        piece = Piece(self.out.duration, t, j)
-        return piece if self.approves(piece, *start) else None
+        piece = Piece(motion)
+        return piece if self.approves(piece) else None
 
-    def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
-        """Whether the `usage` check (if any) passes the piece's motion from (p0, v0, a0)."""
-        return approved(self.usage, lambda count: piece.samples(p0, v0, a0, count))
+    def approves(self, piece: Piece) -> bool:
+        """Whether the `usage` check (if any) passes the piece's motion."""
+        return approved(self.usage, piece.samples)
 
 
 def without_slivers(t: np.ndarray) -> np.ndarray:
@@ -150,25 +157,27 @@ def without_slivers(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
-    """Jerks changed as little as possible (least squares) so the phases end exactly on `target`.
+def exact_motion(start: PassingState, duration: float, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
+    """The motion of phases `t` from `start` with jerks `j` changed as little as possible (least squares) so
+    that it ends exactly on `target`.
 
     With the phase durations fixed, the end position, velocity and acceleration are
     linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
     about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
     within 1e-12 of (1 + its size).
     """
-    _, p, v, a = integrate(p0, v0, a0, t, j)
+    _, p, v, a = integrate(*start, t, j)
     residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
     remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
     m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
     norm = np.linalg.norm(m, axis=2)
     norm = np.where(norm > 0.0, norm, 1.0)
     fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
-    _, p, v, a = integrate(p0, v0, a0, t, fixed)
+    motion = Motions(np.zeros(1), np.array([duration]), *(x[None] for x in start), t[None], fixed[None])
+    _, p, v, a = (x[0] for x in motion.phase_states)
     miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
     size = 1.0 + np.abs(np.stack(target, axis=1))
-    return fixed if np.all(miss <= 1e-12 * size) else None
+    return motion if np.all(miss <= 1e-12 * size) else None
 
 
 def at_rest(*states: np.ndarray) -> bool:
@@ -208,10 +217,9 @@ class PassingSearch:
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
         rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
         self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
-        zero = np.zeros(n_j)
         for k in range(n_seg):
-            piece = Piece(float(rest.duration[k]), rest.t[k], rest.j[k])
-            if piece.duration < base.durations[k] - EPS and solver.approves(piece, base.waypoints[k], zero, zero):
+            piece = Piece.of(rest, k)
+            if piece.duration < base.durations[k] - EPS and solver.approves(piece):
                 self.rest[k] = (piece.duration, piece)
         self.time = np.array([time for time, _ in self.rest])
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
@@ -365,8 +373,8 @@ class PassingSearch:
     def motions(self) -> Motions:
         """The chosen segments as exact motions, one after the other."""
         rest = point_to_point_motions(self.base)
-        t = np.array([rest.t[k] if p is None else p.t for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
-        j = np.array([rest.j[k] if p is None else p.j for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
+        t = np.array([rest.t[k] if p is None else p.motion.t[0] for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
+        j = np.array([rest.j[k] if p is None else p.motion.j[0] for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
         start = np.concatenate([[0.0], np.cumsum(self.time)[:-1]]) if len(self.time) else np.zeros(0)
         return Motions(start, self.time.copy(), self.q[:-1].copy(), self.v[:-1], self.a[:-1], t, j)
 
