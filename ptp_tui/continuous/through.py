@@ -224,6 +224,8 @@ class PassingSearch:
         self.time = np.array([time for time, _ in self.rest])
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
         self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
+        self.changes = np.zeros(n_seg + 1, int)  # per waypoint, how often its passing state changed
+        self.searched: dict[tuple[int, int, str], tuple[int, ...]] = {}  # per line, `changes` around it when searched
 
     def state(self, k: int) -> PassingState:
         """The state waypoint k is passed with."""
@@ -253,12 +255,12 @@ class PassingSearch:
     def run(self) -> None:
         """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
 
-        A line searched before is searched again only once a state it depends on (at its
-        waypoint or either neighbour) has changed, since it would find the same point.
+        A line searched before (in this run or an earlier one) is searched again only once a
+        state it depends on (at its waypoint or either neighbour) has changed, since it would
+        find the same point.
         """
         free = [(int(k), int(i)) for k, i in np.argwhere(self.free)]
-        changes = np.zeros(len(self.v), int)  # per waypoint, how often its passing state changed
-        searched: dict[tuple[int, int, str], tuple[int, ...]] = {}
+        changes, searched = self.changes, self.searched
         for _ in range(SWEEPS):
             changed = False
             for k, i in free:
@@ -334,7 +336,7 @@ class PassingSearch:
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
         floor = self.floor_after(k, i)
-        tried: set[float] = set()
+        tried = {float(now)}  # where it is: the current time, which cannot gain
 
         def consider(x: float) -> None:
             nonlocal best_time, best_x

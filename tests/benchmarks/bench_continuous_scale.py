@@ -1,24 +1,26 @@
-"""A 500-waypoint continuous UR5e plan against the point-to-point plan of the same file: whole process, one call.
+"""Continuous UR5e plans of 125 to 500 waypoints, whole process: this tree, an earlier commit and point-to-point.
 
-The file is the first --points waypoints of jobs/generated/ (the 50 files in turn; reachable
-UR5e configurations). Measured with farm-bench, pair by pair: A is
-`ptp plan FILE -r ur5e -m continuous --rate 0 --no-verify` (the through search with the torque
-check on every candidate segment and the confirmation at the verification samples), B the
-same command with `-m proposed`. The ratio A/B is what continuous motion costs over point-to-point.
+The file is the first N waypoints of jobs/generated/ (the 50 files in turn; reachable UR5e
+configurations). Each case is `ptp plan FILE -r ur5e -m continuous --rate 0 --no-verify` (through
+blending, and zone blending with a 0.01 rad tolerance at the largest size): the through search with
+the torque check of every candidate segment and the confirmation at verification's samples. It runs
+as one process, start-up and output included, for this tree and for `--baseline` (git archive, the
+same interpreter) in the same run, and `-m proposed` on the same file as the yardstick. CPU seconds
+(user + system) of the best of `--repeats` runs; per-waypoint cost shows whether it grows linearly.
 
-    python tests/benchmarks/bench_continuous_scale.py [--points 500] [--runs 3]
+    python tests/benchmarks/bench_continuous_scale.py [--repeats 3] [--baseline REF] [--json PATH]
 """
 
 from __future__ import annotations
 
-import argparse
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
-from bench_batch import PTP
-from benchlib import ROOT
+from benchlib import ROOT, report
+from wholeprocess import best, checkout, options
+
+SIZES = (125, 250, 500)
+ZONE = ["--blend", "zone", "--tolerance", "0.01"]
 
 
 def waypoint_file(path: Path, points: int) -> None:
@@ -31,18 +33,29 @@ def waypoint_file(path: Path, points: int) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--points", type=int, default=500)
-    parser.add_argument("--runs", type=int, default=3)
-    args = parser.parse_args()
-    with tempfile.TemporaryDirectory(prefix="ptp-continuous-") as folder:
-        path = Path(folder) / f"ur5e_{args.points}.csv"
-        waypoint_file(path, args.points)
-        plan = [PTP, "plan", str(path), "-r", "ur5e", "--rate", "0", "--no-verify", "-m"]
-        bench = ["farm-bench", "-n", str(args.runs), "--warmup", "0", "--timeout", "3600",
-                 "--vs", " ".join([*plan, "proposed"]), "--", *plan, "continuous"]
-        print(f"{args.points} waypoints: A = -m continuous, B = -m proposed", flush=True)
-        sys.exit(subprocess.run(bench, check=False).returncode)
+    args = options(__doc__)
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="ptp-continuous-") as folder, checkout(args.baseline) as old:
+        cases = [(n, "through", []) for n in SIZES] + [(SIZES[-1], "zone 0.01", ZONE)]
+        for n, blend, extra in cases:
+            path = Path(folder) / f"ur5e_{n}.csv"
+            waypoint_file(path, n)
+            plan = ["plan", str(path), "-r", "ur5e", "--rate", "0", "--no-verify", "-m"]
+            new = best([*plan, "continuous", *extra], args.repeats)
+            base = best([*plan, "continuous", *extra], args.repeats, old)
+            p2p = best([*plan, "proposed"], args.repeats)
+            rows.append({
+                "waypoints": n, "blend": blend, "cpu_s": new["cpu"], "wall_s": new["wall"],
+                "ms_per_waypoint": 1e3 * new["cpu"] / n, "baseline_cpu_s": base["cpu"],
+                "speed-up": base["cpu"] / new["cpu"], "proposed_cpu_s": p2p["cpu"],
+                "continuous/proposed": new["cpu"] / p2p["cpu"],
+            })
+            print(rows[-1], flush=True)
+    columns = {"waypoints": "", "blend": "", "cpu_s": ".2f", "wall_s": ".2f", "ms_per_waypoint": ".1f",
+               "baseline_cpu_s": ".2f", "speed-up": ".2f", "proposed_cpu_s": ".2f", "continuous/proposed": ".1f"}
+    title = (f"ptp plan -m continuous on the UR5e, whole process, against {args.baseline} and -m proposed "
+             f"(CPU s, best of {args.repeats})")
+    report("continuous_scale", title, rows, columns, {"baseline": args.baseline}, args.json)
 
 
 if __name__ == "__main__":
