@@ -237,10 +237,10 @@ def within_rated(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) ->
 
 def quick_torque_use(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) -> np.ndarray:
     """Per segment, the largest |torque| / rated at `QUICK` instants across it and both sides of every phase
-    boundary (where Coulomb friction changes sign), (n_segments,)."""
-    bounds = traj.phase_times()
+    boundary and of every velocity zero (Coulomb friction changes sign at both), (n_segments,)."""
+    edges = np.concatenate([traj.phase_times(), traj.velocity_zero_times()])
     grid = traj.start_times[:, None] + traj.durations[:, None] * np.linspace(0.0, 1.0, QUICK)
-    t = np.unique(np.clip(np.concatenate([grid.ravel(), bounds - EDGE, bounds + EDGE]), 0.0, traj.total_time))
+    t = np.unique(np.clip(np.concatenate([grid.ravel(), edges - EDGE, edges + EDGE]), 0.0, traj.total_time))
     use = np.zeros(traj.n_segments)
     for part in np.array_split(t, -(-t.size // CHUNK)):  # in chunks, as in torque_use
         np.maximum.at(use, traj.segment_at(part), (np.abs(joint_torques(robot, traj.evaluate(part))) / rated).max(axis=1))

@@ -14,10 +14,11 @@ from hypothesis import strategies as st
 
 from conftest import ROOT
 from ptp_tui.api import plan_robot
-from ptp_tui.continuous import CLEAR, Motions
+from ptp_tui.continuous import CLEAR, Motions, Zone
 from ptp_tui.continuous.through import COARSE, SAMPLES, Piece, approved
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import State
+from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import quick_torque_use, torque_use, within_rated
 from ptp_tui.verify import TOLERANCE, verify
 from ptp_tui.waypoints import read_waypoints
@@ -29,6 +30,11 @@ DYNAMIC = sorted(name for name, robot in ROBOTS.items() if robot.has_dynamics)
 @pytest.fixture(scope="module")
 def ur5e():
     return ROBOTS["ur5e"]
+
+
+@pytest.fixture(scope="module")
+def puma560():
+    return load_robot("puma560")
 
 
 @pytest.fixture(scope="module")
@@ -85,3 +91,21 @@ def test_the_coarse_look_is_part_of_the_fine_one():
         assert len(calls) == (1 if coarse <= CLEAR or coarse > 1.0 else 2)
     coarse_q, fine_q = seen[COARSE].q, states(SAMPLES).q
     assert all(np.any(np.all(fine_q == row, axis=1)) for row in coarse_q)
+
+
+def test_a_velocity_zero_inside_a_phase_is_looked_at(puma560):
+    """The PUMA 560's J1 has Coulomb friction of half its rated torque: where its velocity passes zero inside
+    a phase, torque jumps by all of it. The quick samples take both sides of every such zero, so they see at
+    least what verification's samples see, and the plan (a zone of 0 rad: through) verifies."""
+    waypoints = np.array([[-1.5315, -1.0529, -1.2922, -2.5462, -0.9572, -2.5462],
+                          [-2.5133, -1.0529, -1.2922, -2.5462, -0.9572, -2.5462],
+                          [-1.5315, -1.0529, -1.2922, -2.5462, -0.9572, -2.5462],
+                          [-1.5315, 1.2959, -1.2922, -2.5462, -0.9572, -2.5462],
+                          [-1.5315, -1.0529, -1.2922, -2.5462, -0.9572, -2.5462]])
+    traj = plan_robot(puma560, waypoints, "continuous", blend="zone", zone=Zone(radians=(0.0,)))
+    rated = rated_of(puma560)
+    assert np.all(quick_torque_use(puma560, traj, rated) >= torque_use(puma560, traj, rated) - 1e-3)
+    assert verify(traj, puma560, segment_limits(puma560, waypoints)).ok
+    zeros = traj.velocity_zero_times()
+    before, after = traj.evaluate(zeros - 1e-6).qd, traj.evaluate(zeros + 1e-6).qd
+    assert zeros.size and np.all(np.any(before * after < 0.0, axis=1))  # some joint's velocity changes sign at each

@@ -132,14 +132,11 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
     a_end = a + j * t
     with np.errstate(divide="ignore", invalid="ignore"):
         turn = np.where(j != 0.0, -a / j, -1.0)
-        disc = a * a - 2.0 * j * v
-        root = np.sqrt(np.maximum(disc, 0.0))
-        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
     inside = live & (turn > 0.0) & (turn < t)
     v_turn = np.where(inside, np.abs(state(np.where(inside, turn, 0.0))[1]), 0.0)
     qs = [p, np.where(live, q_end, p)]
-    for r in roots:
-        ok = live & (disc >= 0.0) & (r > 0.0) & (r < t)
+    for r in velocity_zeros(v, a, t, j):
+        ok = ~np.isnan(r)
         qs.append(np.where(ok, state(np.where(ok, r, 0.0))[0], p))
     q_all = np.stack(qs, axis=-1)
     return Peaks(
@@ -149,6 +146,18 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
         low=q_all.min(axis=(-1, -2)),
         high=q_all.max(axis=(-1, -2)),
     )
+
+
+def velocity_zeros(v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -> list[np.ndarray]:
+    """Both times inside each phase (0 < h < t) where its velocity v + a h + j h^2 / 2 is zero; nan where none.
+
+    There the velocity's sign changes, and with it the sign of a joint's Coulomb friction.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = a * a - 2.0 * j * v
+        root = np.sqrt(np.maximum(disc, 0.0))
+        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
+    return [np.where((t > 0.0) & (disc >= 0.0) & (r > 0.0) & (r < t), r, np.nan) for r in roots]
 
 
 @dataclass(frozen=True)
@@ -217,6 +226,21 @@ class ContinuousTrajectory:
         starts = self.motions.phase_states[0]
         ends = self.motions.start[:, None, None] + starts
         return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
+
+    def velocity_zero_times(self) -> np.ndarray:
+        """Absolute times where some joint's velocity passes zero between phase boundaries, sorted, unique.
+
+        Between consecutive `phase_times` every joint's motion (a sum of motions while they
+        overlap) has constant jerk, so its velocity is a quadratic in time, solved from its middle.
+        """
+        bounds = self.phase_times()
+        width = np.diff(bounds)
+        mid = self.evaluate(bounds[:-1] + 0.5 * width)
+        half = (0.5 * width)[:, None]
+        v0 = mid.qd - half * (mid.qdd - half * mid.qddd / 2.0)  # back from the middle to the interval's start
+        zeros = velocity_zeros(v0, mid.qdd - half * mid.qddd, np.broadcast_to(2.0 * half, v0.shape), mid.qddd)
+        times = np.concatenate([(bounds[:-1, None] + r)[~np.isnan(r)] for r in zeros])
+        return np.unique(times)
 
     def segment_at(self, t: np.ndarray) -> np.ndarray:
         """Index of the segment that owns each time (a passing time, within rounding, belongs to the segment it ends)."""

@@ -21,7 +21,9 @@ from typing import Callable
 
 import numpy as np
 
-from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions
+from ptp_tui.continuous.motion import (
+    ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
+)
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 
 MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
@@ -32,6 +34,7 @@ REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 COARSE = 33  # instants per segment at which a `usage` check (torque) first sees a candidate motion
 SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
+AROUND = 1e-9  # s: the check's samples on both sides of a velocity zero
 CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
@@ -70,9 +73,14 @@ class Piece:
         return float(self.motion.duration[0])
 
     def samples(self, count: int) -> State:
-        """The motion at every phase boundary of every joint and `count` instants between."""
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), self.motion.phase_states[0].ravel()]))
-        return State(*self.motion.at(0, tau))
+        """The motion at every phase boundary of every joint, both sides of every velocity zero (where
+        Coulomb friction changes sign) and `count` instants between."""
+        m = self.motion
+        times, _, v, a = (x[0] for x in m.phase_states)
+        zeros = [(times[:, :-1] + r)[~np.isnan(r)] for r in velocity_zeros(v[:, :-1], a[:, :-1], m.t[0], m.j[0])]
+        around = np.concatenate(zeros) + np.array([[-AROUND], [AROUND]])
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), times.ravel(), around.ravel()]))
+        return State(*m.at(0, np.clip(tau, 0.0, self.duration)))
 
 
 class SegmentSolver:
