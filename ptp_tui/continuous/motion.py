@@ -82,17 +82,19 @@ class Motions:
 
 
 def integrate(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, t: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Phase start times and states (…, m + 1) of constant-jerk phases `t`, `j` (…, m) from (p0, v0, a0)."""
-    m = t.shape[-1]
-    shape = t.shape[:-1] + (m + 1,)
-    times, p, v, a = (np.zeros(shape) for _ in range(4))
-    p[..., 0], v[..., 0], a[..., 0] = p0, v0, a0
-    for i in range(m):
-        h, jerk = t[..., i], j[..., i]
-        times[..., i + 1] = times[..., i] + h
-        p[..., i + 1] = p[..., i] + h * (v[..., i] + h * (a[..., i] / 2.0 + h * jerk / 6.0))
-        v[..., i + 1] = v[..., i] + h * (a[..., i] + h * jerk / 2.0)
-        a[..., i + 1] = a[..., i] + h * jerk
+    """Phase start times and states (…, m + 1) of constant-jerk phases `t`, `j` (…, m) from (p0, v0, a0).
+
+    Each state is the previous one plus its phase's change, summed in phase order (a cumulative
+    sum per quantity: the same rounding as stepping through the phases one by one).
+    """
+
+    def run(first: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        return np.cumsum(np.concatenate([np.broadcast_to(first, steps.shape[:-1])[..., None], steps], axis=-1), axis=-1)
+
+    times = run(np.zeros(t.shape[:-1]), t)
+    a = run(a0, t * j)
+    v = run(v0, t * (a[..., :-1] + t * j / 2.0))
+    p = run(p0, t * (v[..., :-1] + t * (a[..., :-1] / 2.0 + t * j / 6.0)))
     return times, p, v, a
 
 
@@ -130,14 +132,11 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
     a_end = a + j * t
     with np.errstate(divide="ignore", invalid="ignore"):
         turn = np.where(j != 0.0, -a / j, -1.0)
-        disc = a * a - 2.0 * j * v
-        root = np.sqrt(np.maximum(disc, 0.0))
-        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
     inside = live & (turn > 0.0) & (turn < t)
     v_turn = np.where(inside, np.abs(state(np.where(inside, turn, 0.0))[1]), 0.0)
     qs = [p, np.where(live, q_end, p)]
-    for r in roots:
-        ok = live & (disc >= 0.0) & (r > 0.0) & (r < t)
+    for r in velocity_zeros(v, a, t, j):
+        ok = ~np.isnan(r)
         qs.append(np.where(ok, state(np.where(ok, r, 0.0))[0], p))
     q_all = np.stack(qs, axis=-1)
     return Peaks(
@@ -147,6 +146,18 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
         low=q_all.min(axis=(-1, -2)),
         high=q_all.max(axis=(-1, -2)),
     )
+
+
+def velocity_zeros(v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -> list[np.ndarray]:
+    """Both times inside each phase (0 < h < t) where its velocity v + a h + j h^2 / 2 is zero; nan where none.
+
+    There the velocity's sign changes, and with it the sign of a joint's Coulomb friction.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = a * a - 2.0 * j * v
+        root = np.sqrt(np.maximum(disc, 0.0))
+        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
+    return [np.where((t > 0.0) & (disc >= 0.0) & (r > 0.0) & (r < t), r, np.nan) for r in roots]
 
 
 @dataclass(frozen=True)
@@ -215,6 +226,21 @@ class ContinuousTrajectory:
         starts = self.motions.phase_states[0]
         ends = self.motions.start[:, None, None] + starts
         return np.unique(np.concatenate([self.waypoint_times, ends.ravel()]))
+
+    def velocity_zero_times(self) -> np.ndarray:
+        """Absolute times where some joint's velocity passes zero between phase boundaries, sorted, unique.
+
+        Between consecutive `phase_times` every joint's motion (a sum of motions while they
+        overlap) has constant jerk, so its velocity is a quadratic in time, solved from its middle.
+        """
+        bounds = self.phase_times()
+        width = np.diff(bounds)
+        mid = self.evaluate(bounds[:-1] + 0.5 * width)
+        half = (0.5 * width)[:, None]
+        v0 = mid.qd - half * (mid.qdd - half * mid.qddd / 2.0)  # back from the middle to the interval's start
+        zeros = velocity_zeros(v0, mid.qdd - half * mid.qddd, np.broadcast_to(2.0 * half, v0.shape), mid.qddd)
+        times = np.concatenate([(bounds[:-1, None] + r)[~np.isnan(r)] for r in zeros])
+        return np.unique(times)
 
     def segment_at(self, t: np.ndarray) -> np.ndarray:
         """Index of the segment that owns each time (a passing time, within rounding, belongs to the segment it ends)."""

@@ -21,7 +21,9 @@ from typing import Callable
 
 import numpy as np
 
-from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions
+from ptp_tui.continuous.motion import (
+    ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
+)
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 
 MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
@@ -30,25 +32,55 @@ SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's 
 GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
-SAMPLES = 257  # instants per segment at which an `accept` check (torque) sees a candidate motion
+COARSE = 33  # instants per segment at which a `usage` check (torque) first sees a candidate motion
+SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
+AROUND = 1e-9  # s: the check's samples on both sides of a velocity zero
+CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
 PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
+Usage = Callable[[State], float]  # the largest share of its allowance a motion uses at its samples; 1 or less passes
+
+
+def approved(usage: Usage | None, states: Callable[[int], State]) -> bool:
+    """Whether `usage` passes a motion seen at `states(n)` (n instants across it, and its phase boundaries).
+
+    First at `COARSE` instants; a usage clear of the limit (at most `CLEAR`) passes, one over it
+    fails, and in between the motion is looked at again at `SAMPLES` instants, which include the
+    coarse ones. What is kept is confirmed at verification's samples above this package.
+    """
+    if usage is None:
+        return True
+    coarse = usage(states(COARSE))
+    return coarse <= CLEAR or (coarse <= 1.0 and usage(states(SAMPLES)) <= 1.0)
 
 
 @dataclass(frozen=True)
 class Piece:
-    """One segment's exact motion: its duration and per-joint phase durations and jerks (n_joints, 7)."""
+    """One segment's exact motion from its start state: a `Motions` of one segment, starting at 0."""
 
-    duration: float
-    t: np.ndarray
-    j: np.ndarray
+    motion: Motions
 
-    def samples(self, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> State:
-        """The motion from (p0, v0, a0) at every phase boundary of every joint and `SAMPLES` instants between."""
-        motion = Motions(np.zeros(1), np.array([self.duration]), p0[None], v0[None], a0[None], self.t[None], self.j[None])
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, SAMPLES), motion.phase_states[0].ravel()]))
-        return State(*motion.at(0, tau))
+    @classmethod
+    def of(cls, motions: Motions, k: int) -> Piece:
+        """Segment k of `motions`, on its own."""
+        one = slice(k, k + 1)
+        m = motions
+        return cls(Motions(np.zeros(1), m.duration[one], m.p0[one], m.v0[one], m.a0[one], m.t[one], m.j[one]))
+
+    @property
+    def duration(self) -> float:
+        return float(self.motion.duration[0])
+
+    def samples(self, count: int) -> State:
+        """The motion at every phase boundary of every joint, both sides of every velocity zero (where
+        Coulomb friction changes sign) and `count` instants between."""
+        m = self.motion
+        times, _, v, a = (x[0] for x in m.phase_states)
+        zeros = [(times[:, :-1] + r)[~np.isnan(r)] for r in velocity_zeros(v[:, :-1], a[:, :-1], m.t[0], m.j[0])]
+        around = np.concatenate(zeros) + np.array([[-AROUND], [AROUND]])
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), times.ravel(), around.ravel()]))
+        return State(*m.at(0, np.clip(tau, 0.0, self.duration)))
 
 
 class SegmentSolver:
@@ -63,14 +95,14 @@ class SegmentSolver:
         waypoints: np.ndarray,
         limits: SegmentLimits,
         position_limits: tuple[np.ndarray, np.ndarray],
-        accept: Callable[[State], bool] | None = None,
+        usage: Usage | None = None,
     ):
         import ruckig
 
         self.ruckig = ruckig
         self.limits = limits
         self.low, self.high = position_limits
-        self.accept = accept
+        self.usage = usage
         n_j = waypoints.shape[1]
         self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
         self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
@@ -104,21 +136,20 @@ class SegmentSolver:
             return None
         profiles = self.out.profiles[0]
         t = without_slivers(np.array([p.t for p in profiles]))
-        j = np.array([p.j for p in profiles])
-        j = exact_jerks(*start, t, j, end)
-        if j is None:
+        motion = exact_motion(start, self.out.duration, t, np.array([p.j for p in profiles]), end)
+        if motion is None:
             return None
-        _, p, v, a = integrate(*start, t, j)
-        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, j)
+        _, p, v, a = (x[0] for x in motion.phase_states)
+        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, motion.j[0])
         limits = tuple(x[k] for x in self.limits.quantities())
         if not found.within(limits, self.low, self.high).all():
             return None
-        piece = Piece(self.out.duration, t, j)
-        return piece if self.approves(piece, *start) else None
+        piece = Piece(motion)
+        return piece if self.approves(piece) else None
 
-    def approves(self, piece: Piece, p0: np.ndarray, v0: np.ndarray, a0: np.ndarray) -> bool:
-        """Whether the `accept` check (if any) approves the piece's motion from (p0, v0, a0)."""
-        return self.accept is None or self.accept(piece.samples(p0, v0, a0))
+    def approves(self, piece: Piece) -> bool:
+        """Whether the `usage` check (if any) passes the piece's motion."""
+        return approved(self.usage, piece.samples)
 
 
 def without_slivers(t: np.ndarray) -> np.ndarray:
@@ -134,25 +165,27 @@ def without_slivers(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def exact_jerks(p0, v0, a0, t: np.ndarray, j: np.ndarray, target: tuple[np.ndarray, ...]) -> np.ndarray | None:
-    """Jerks changed as little as possible (least squares) so the phases end exactly on `target`.
+def exact_motion(start: PassingState, duration: float, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
+    """The motion of phases `t` from `start` with jerks `j` changed as little as possible (least squares) so
+    that it ends exactly on `target`.
 
     With the phase durations fixed, the end position, velocity and acceleration are
     linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
     about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
     within 1e-12 of (1 + its size).
     """
-    _, p, v, a = integrate(p0, v0, a0, t, j)
+    _, p, v, a = integrate(*start, t, j)
     residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
     remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
     m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
     norm = np.linalg.norm(m, axis=2)
     norm = np.where(norm > 0.0, norm, 1.0)
     fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
-    _, p, v, a = integrate(p0, v0, a0, t, fixed)
+    motion = Motions(np.zeros(1), np.array([duration]), *(x[None] for x in start), t[None], fixed[None])
+    _, p, v, a = (x[0] for x in motion.phase_states)
     miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
     size = 1.0 + np.abs(np.stack(target, axis=1))
-    return fixed if np.all(miss <= 1e-12 * size) else None
+    return motion if np.all(miss <= 1e-12 * size) else None
 
 
 def at_rest(*states: np.ndarray) -> bool:
@@ -192,14 +225,15 @@ class PassingSearch:
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
         rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
         self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
-        zero = np.zeros(n_j)
         for k in range(n_seg):
-            piece = Piece(float(rest.duration[k]), rest.t[k], rest.j[k])
-            if piece.duration < base.durations[k] - EPS and solver.approves(piece, base.waypoints[k], zero, zero):
+            piece = Piece.of(rest, k)
+            if piece.duration < base.durations[k] - EPS and solver.approves(piece):
                 self.rest[k] = (piece.duration, piece)
         self.time = np.array([time for time, _ in self.rest])
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
         self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
+        self.changes = np.zeros(n_seg + 1, int)  # per waypoint, how often its passing state changed
+        self.searched: dict[tuple[int, int, str], tuple[int, ...]] = {}  # per line, `changes` around it when searched
 
     def state(self, k: int) -> PassingState:
         """The state waypoint k is passed with."""
@@ -229,12 +263,12 @@ class PassingSearch:
     def run(self) -> None:
         """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
 
-        A line searched before is searched again only once a state it depends on (at its
-        waypoint or either neighbour) has changed, since it would find the same point.
+        A line searched before (in this run or an earlier one) is searched again only once a
+        state it depends on (at its waypoint or either neighbour) has changed, since it would
+        find the same point.
         """
         free = [(int(k), int(i)) for k, i in np.argwhere(self.free)]
-        changes = np.zeros(len(self.v), int)  # per waypoint, how often its passing state changed
-        searched: dict[tuple[int, int, str], tuple[int, ...]] = {}
+        changes, searched = self.changes, self.searched
         for _ in range(SWEEPS):
             changed = False
             for k, i in free:
@@ -267,18 +301,22 @@ class PassingSearch:
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
-    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf) -> float:
+    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floor: float = 0.0) -> float:
         """Time of the two segments around waypoint k with joint i passing it at (q, v, a); inf where it cannot beat `beat`.
 
-        Segment k takes at least every other joint's own minimum time, which joint i's state does
-        not change (less `SLACK`, for the rest motions' and ruckig's own rounding): if segment k-1
-        with that bound already reaches `beat`, segment k is not solved.
+        Segment k takes at least `floor` (`floor_after`): if segment k-1 with that already
+        reaches `beat`, segment k is not solved.
         """
         here = self.with_state(k, i, q, v, a)
         before = self.estimate(k - 1, self.state(k - 1), here)
-        if before + np.delete(self.own[k], i).max(initial=0.0) * (1.0 - SLACK) >= beat:
+        if before + floor >= beat:
             return np.inf
         return before + self.estimate(k, here, self.state(k + 1))
+
+    def floor_after(self, k: int, i: int) -> float:
+        """A lower bound on segment k whatever joint i's state at waypoint k: every other joint's own minimum
+        time, which that state does not change (less `SLACK`, for the rest motions' and ruckig's own rounding)."""
+        return float(np.delete(self.own[k], i).max(initial=0.0)) * (1.0 - SLACK)
 
     def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
         """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
@@ -305,14 +343,15 @@ class PassingSearch:
         low, high, now, point = self.line(k, i, line)
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
-        tried: set[float] = set()
+        floor = self.floor_after(k, i)
+        tried = {float(now)}  # where it is: the current time, which cannot gain
 
         def consider(x: float) -> None:
             nonlocal best_time, best_x
             x = float(min(max(x, low), high))
             if x not in tried:
                 tried.add(x)
-                time = self.trial(k, i, *point(x), best_time)
+                time = self.trial(k, i, *point(x), best_time, floor)
                 if time < best_time:
                     best_time, best_x = time, x
 
@@ -344,8 +383,8 @@ class PassingSearch:
     def motions(self) -> Motions:
         """The chosen segments as exact motions, one after the other."""
         rest = point_to_point_motions(self.base)
-        t = np.array([rest.t[k] if p is None else p.t for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
-        j = np.array([rest.j[k] if p is None else p.j for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
+        t = np.array([rest.t[k] if p is None else p.motion.t[0] for k, p in enumerate(self.pieces)]).reshape(rest.t.shape)
+        j = np.array([rest.j[k] if p is None else p.motion.j[0] for k, p in enumerate(self.pieces)]).reshape(rest.j.shape)
         start = np.concatenate([[0.0], np.cumsum(self.time)[:-1]]) if len(self.time) else np.zeros(0)
         return Motions(start, self.time.copy(), self.q[:-1].copy(), self.v[:-1], self.a[:-1], t, j)
 
@@ -354,18 +393,18 @@ def plan_through(
     base: Trajectory,
     limits: SegmentLimits,
     position_limits: tuple[np.ndarray, np.ndarray],
-    accept: Callable[[State], bool] | None = None,
+    usage: Usage | None = None,
     allowed: np.ndarray | None = None,
 ) -> ContinuousTrajectory:
     """The fastest motion the search finds that passes exactly through `base`'s waypoints, at rest at both ends.
 
     `base` is the point-to-point trajectory it starts from and is never slower than;
-    `accept`, if given, must approve every segment motion (the torque check). With `allowed`
+    `usage`, if given, must pass every segment motion (the torque check, see `approved`). With `allowed`
     (n_points, n_joints) rad, the search then also moves each passing position within it of its
     waypoint: a zone plan whose segments follow each other.
     """
     waypoints = base.waypoints
-    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, accept), base)
+    search = PassingSearch(SegmentSolver(waypoints, limits, position_limits, usage), base)
     search.run()
     if allowed is not None:
         search.allowed = allowed
