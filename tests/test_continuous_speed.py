@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from conftest import ROOT
 from ptp_tui.api import plan_robot
 from ptp_tui.continuous import CLEAR, Motions, Zone
+from ptp_tui.continuous.motion import velocity_zeros
 from ptp_tui.continuous.through import COARSE, SAMPLES, Piece, approved
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import State
@@ -109,3 +110,16 @@ def test_a_velocity_zero_inside_a_phase_is_looked_at(puma560):
     zeros = traj.velocity_zero_times()
     before, after = traj.evaluate(zeros - 1e-6).qd, traj.evaluate(zeros + 1e-6).qd
     assert zeros.size and np.all(np.any(before * after < 0.0, axis=1))  # some joint's velocity changes sign at each
+
+
+@settings(max_examples=200)
+@given(st.floats(-5.0, 5.0), st.floats(-50.0, 50.0), st.sampled_from([0.0, 1e-15, -5e-15, 1e-9, 3.0, -400.0]),
+       st.floats(0.01, 1.0))
+def test_velocity_zeros_are_zeros_even_with_a_jerk_of_rounding_noise(v, a, j, width):
+    """Every root found is a zero of v + a h + j h^2 / 2 to rounding, and a linear velocity that crosses zero
+    inside the phase is found (the roots' form has no cancellation when j is tiny beside a)."""
+    found = [float(r[()]) for r in velocity_zeros(*map(np.array, (v, a, width, j))) if not np.isnan(r)]
+    for h in found:
+        assert abs(v + a * h + j * h * h / 2.0) <= 1e-9 * (1.0 + abs(v) + abs(a) * h)
+    if abs(j) <= 1e-9 and a != 0.0 and 1e-6 < -v / a < width - 1e-6:
+        assert any(abs(h + v / a) <= 1e-9 * (1.0 + abs(v / a)) for h in found)

@@ -151,12 +151,15 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
 def velocity_zeros(v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -> list[np.ndarray]:
     """Both times inside each phase (0 < h < t) where its velocity v + a h + j h^2 / 2 is zero; nan where none.
 
-    There the velocity's sign changes, and with it the sign of a joint's Coulomb friction.
+    There the velocity's sign changes, and with it the sign of a joint's Coulomb friction. The roots are
+    taken in the form without cancellation (q = -(a + sign(a) root) / 2, roots 2 q / j and v / q), so a
+    jerk of rounding noise (1e-15) beside a real acceleration gives the linear root, not one 0.01 s off.
     """
     with np.errstate(divide="ignore", invalid="ignore"):
         disc = a * a - 2.0 * j * v
         root = np.sqrt(np.maximum(disc, 0.0))
-        roots = [np.where(j != 0.0, (-a + s * root) / j, np.where(a != 0.0, -v / a, -1.0)) for s in (1.0, -1.0)]
+        q = -0.5 * (a + np.where(a >= 0.0, root, -root))
+        roots = [2.0 * q / j, v / q]  # inf or nan where j or q is zero: no root there
     return [np.where((t > 0.0) & (disc >= 0.0) & (r > 0.0) & (r < t), r, np.nan) for r in roots]
 
 
