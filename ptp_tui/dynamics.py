@@ -6,6 +6,8 @@ gravity of the drive sheet in it) and arrays in SI units; pinocchio is imported 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ptp_tui.planner import State
@@ -35,11 +37,36 @@ def inertia(robot: Robot, q: np.ndarray) -> np.ndarray:
 
 def joint_torques(robot: Robot, state: State) -> np.ndarray:
     """Joint torques the motion needs: RNEA(q, qd, qdd) plus viscous and Coulomb friction, (n_t, n_joints)."""
-    import pinocchio as pin
-
-    model = robot.model
-    pool = pin.ModelPool(model, 1)
-    tau = pin.rneaInParallel(1, pool, state.q.T.copy(), state.qd.T.copy(), state.qdd.T.copy()).T
+    tau = _rnea(robot.model, state)
     viscous = np.array([j.viscous_friction for j in robot.joints])
     coulomb = np.array([j.coulomb_friction for j in robot.joints])
     return tau + viscous * state.qd + coulomb * np.sign(state.qd)
+
+
+def _rnea(model: Any, state: State) -> np.ndarray:
+    """RNEA at every sample: compiled for chains of one-axis joints (`rnea.py`), pinocchio's otherwise."""
+    from ptp_tui import rnea
+
+    chain = _chain(model)
+    if chain is not None:
+        return rnea.rnea(chain, state.q, state.qd, state.qdd)
+    import pinocchio as pin
+
+    pool = pin.ModelPool(model, 1)
+    tau = pin.rneaInParallel(1, pool, state.q.T.copy(), state.qd.T.copy(), state.qdd.T.copy())
+    return tau.reshape(state.qd.shape[::-1]).T  # one sample comes back as a vector
+
+
+_CHAINS: dict[int, tuple[Any, Any]] = {}  # id(model) -> (model, its rnea.Chain or None), set up once per robot
+
+
+def _chain(model: Any) -> Any:
+    """The model's `rnea.chain`, kept per model: batch workers verify thousands of inputs on one robot."""
+    from ptp_tui import rnea
+
+    kept = _CHAINS.get(id(model))
+    if kept is None or kept[0] is not model:
+        if len(_CHAINS) >= 16:
+            _CHAINS.clear()
+        kept = _CHAINS[id(model)] = (model, rnea.chain(model))
+    return kept[1]
