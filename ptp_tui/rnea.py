@@ -67,9 +67,8 @@ def chain(model: Any) -> Chain | None:
 def rnea(c: Chain, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
     """Joint torques (forces) of `c` at every sample of q, qd, qdd (n_t, n_joints): pinocchio's rnea per row."""
     q, qd, qdd = (np.ascontiguousarray(np.asarray(x, float).T) for x in (q, qd, qdd))  # a row per joint
-    revolute = ~c.prismatic[:, None]
-    cos, sin = np.where(revolute, np.cos(q), 1.0), np.where(revolute, np.sin(q), 0.0)
-    slide = np.where(revolute, 0.0, q)
+    cos, sin, slide = np.cos(q), np.sin(q), np.zeros_like(q)
+    cos[c.prismatic], sin[c.prismatic], slide[c.prismatic] = 1.0, 0.0, q[c.prismatic]
     tau = np.empty_like(q)
     _rnea(c.parent, c.rotation, c.translation, c.axis, c.prismatic.astype(float), c.mass, c.com, c.inertia,
           c.armature, c.gravity, cos, sin, slide, qd, qdd, tau)

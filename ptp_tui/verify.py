@@ -33,6 +33,7 @@ CONTINUITY_TOLERANCE = 1e-9  # largest jump of q, qd or qdd at a boundary, relat
 PER_PHASE = 32  # samples inside every phase, however short
 EDGE = 1e-9  # s: distance of the samples taken on both sides of a phase boundary
 RATE = 1000.0  # Hz: global sample grid, on top of the per-phase samples
+CHUNK = 65_536  # samples scored at once when searching for peaks (about 20 MB with torques)
 MAX_CHECK_ROWS = 30_000_000  # sample times x joints one check may hold (about 3.5 GB): more is refused, not a crash
 
 LIMITS = ("position", "velocity", "acceleration", "jerk")
@@ -286,19 +287,25 @@ def _sample_peaks(
     """Per check, segment and joint: value, limit, utilisation and time at the first sample of highest utilisation.
 
     `samples` maps a check to its values (n_t, n_joints) and its limit per segment, (n_seg, n_joints).
-    Samples are in time order, so a segment's samples are one block: every check of a block is scored
-    and searched at once, with the segment's own limit row (no limit per sample is built). A segment
-    without samples reports zeros against an infinite limit.
+    Samples are in time order, so a segment's samples are one block: consecutive segments of up to
+    CHUNK samples together are scored at once (every check, each sample against its segment's limit)
+    and each segment searched by one argmax, the first maximum, NaN first. A segment without samples
+    reports zeros against an infinite limit.
     """
     n_j = q.shape[1]
-    use = _position_use(q, *bounds)
-    starts = np.searchsorted(seg, np.arange(n_seg + 1), side="left").tolist()
-    best = np.full((n_seg, n_j * (1 + len(samples))), -1)
-    for k in range(n_seg):
-        first, end = starts[k], starts[k + 1]
-        if end > first:
-            scores = [use[first:end], *(_ratio(x[first:end], limit[k])[2] for x, limit in samples.values())]
-            best[k] = first + np.nan_to_num(np.concatenate(scores, axis=1), nan=np.inf).argmax(axis=0)
+    starts = np.searchsorted(seg, np.arange(n_seg + 1), side="left")
+    best = np.full((1 + len(samples), n_seg, n_j), -1)
+    for first, end in _chunks(starts, CHUNK):
+        a, b = int(starts[first]), int(starts[end])
+        counts = np.diff(starts[first : end + 1])
+        scores = [_position_use(q[a:b], *bounds)]
+        scores += [_ratio(x[a:b], np.repeat(limit[first:end], counts, axis=0))[2] for x, limit in samples.values()]
+        for check, score in enumerate(scores):
+            by_joint = np.ascontiguousarray(score.T)  # each joint's samples contiguous: a fast argmax
+            for k in range(first, end):
+                if starts[k + 1] > starts[k]:
+                    best[check, k] = starts[k] + by_joint[:, starts[k] - a : starts[k + 1] - a].argmax(axis=1)
+    best = np.concatenate(best, axis=1)
     found = best[:, :n_j] >= 0  # a segment has samples for every column or for none
     rows, cols = np.maximum(best, 0), np.arange(n_j)
 
@@ -307,12 +314,23 @@ def _sample_peaks(
 
     at = rows[:, :n_j]
     q_at = q[at, cols]
-    out = {"position": picked(q_at, _position_bound(q_at, *bounds), use[at, cols], at)}
+    out = {"position": picked(q_at, _position_bound(q_at, *bounds), _position_use(q_at, *bounds), at)}
     for i, (name, (x, limit)) in enumerate(samples.items(), start=1):
         at = rows[:, n_j * i : n_j * (i + 1)]
         value = x[at, cols]
         out[name] = picked(value, limit, _ratio(value, limit)[2], at)
     return out
+
+
+def _chunks(starts: np.ndarray, size: int) -> list[tuple[int, int]]:
+    """Runs of consecutive segments [first, end) of at most `size` samples together (or one larger segment)."""
+    runs, first = [], 0
+    bounds = starts.tolist()
+    for k in range(1, len(bounds)):
+        if bounds[k] - bounds[first] > size and k - 1 > first:
+            runs.append((first, k - 1))
+            first = k - 1
+    return [*runs, (first, len(bounds) - 1)] if len(bounds) > 1 else runs
 
 
 def _worst(
