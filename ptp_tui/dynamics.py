@@ -40,7 +40,11 @@ def joint_torques(robot: Robot, state: State) -> np.ndarray:
     tau = _rnea(robot.model, state)
     viscous = np.array([j.viscous_friction for j in robot.joints])
     coulomb = np.array([j.coulomb_friction for j in robot.joints])
-    return tau + viscous * state.qd + coulomb * np.sign(state.qd)
+    if viscous.any():  # most sheets publish no friction: no passes over every sample adding zeros
+        tau = tau + viscous * state.qd
+    if coulomb.any():
+        tau = tau + coulomb * np.sign(state.qd)
+    return tau
 
 
 def _rnea(model: Any, state: State) -> np.ndarray:
