@@ -27,12 +27,13 @@ def run(args: list[str], code: Path | None = None, cwd: Path = ROOT) -> dict[str
     """CPU (user + system) and wall seconds and peak RSS (MiB) of `python -m ptp_tui ARGS` as one process,
     start-up and output included; `code` is a folder whose ptp_tui is run instead of this checkout's."""
     start = time.perf_counter()
-    child = subprocess.Popen([sys.executable, *(["-c", FROM.format(code=str(code))] if code else ["-m", "ptp_tui"]), *args],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=cwd)
-    _, status, usage = os.wait4(child.pid, 0)
-    wall = time.perf_counter() - start
-    error = child.stderr.read().decode()
-    child.stderr.close()
+    with tempfile.TemporaryFile() as log:  # not a pipe: a batch's log of thousands of lines would fill it and block
+        child = subprocess.Popen([sys.executable, *(["-c", FROM.format(code=str(code))] if code else ["-m", "ptp_tui"]),
+                                  *args], stdout=subprocess.DEVNULL, stderr=log, cwd=cwd)
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        log.seek(0)
+        error = log.read().decode()
     if os.waitstatus_to_exitcode(status) not in (0, 1) or "internal error" in error:
         raise SystemExit(f"ptp {' '.join(args)} failed: {error}")
     return {"cpu": usage.ru_utime + usage.ru_stime, "wall": wall, "rss_mib": usage.ru_maxrss / 1024}
