@@ -20,8 +20,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ptp_tui"
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("base", ("ptp_tui", "errors", "names", "json_text", "progress", "atomic", "config", "summaries", "report")),
     ("core math", ("profile", "planner", "motion", "continuous")),
-    ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "rnea", "limits", "waypoints", "robot_check",
-               "robot_init")),
+    ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "rnea", "limits", "waypoints",
+               "robot_check", "robot_init")),
     ("verify", ("verify", "torque_safe", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "recheck", "consistency")),
     ("batch/export", ("batch", "export")),
