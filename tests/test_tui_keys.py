@@ -261,7 +261,7 @@ def test_zoom_to_the_selected_segment(paper6):
 
 
 def test_runs_table_pages_and_turns_at_its_edges(monkeypatch):
-    from ptp_tui.tui.tables import RunsTable
+    from ptp_tui.tui.browse import RunsTable
 
     monkeypatch.setattr(RunsTable, "PAGE", 2)
     session = Session()

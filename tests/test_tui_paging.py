@@ -14,7 +14,7 @@ def cells(table, row: int) -> list[str]:
 
 
 def test_segments_table_pages_and_turns_at_its_edges(monkeypatch):
-    from ptp_tui.tui.tables import SegmentsTable
+    from ptp_tui.tui.browse import SegmentsTable
 
     monkeypatch.setattr(SegmentsTable, "PAGE", 3)
     session = Session()
@@ -43,7 +43,7 @@ def test_segments_table_pages_and_turns_at_its_edges(monkeypatch):
 
 
 def test_a_method_planned_later_adds_one_row_and_keeps_the_segments_page(monkeypatch):
-    from ptp_tui.tui.tables import SegmentsTable
+    from ptp_tui.tui.browse import SegmentsTable
 
     monkeypatch.setattr(SegmentsTable, "PAGE", 3)
     session = Session()

@@ -1,31 +1,37 @@
 """The ptp_tui terminal application: one App over a `Session`, keyboard-driven, 80x24 and up.
 
-The app holds what is chosen (trajectory, segment, plot quantity and joint) and
-tells each view to show it; the views format, the session plans.
+What is chosen (trajectory, segment, plot quantity, joint, zoom) is reactive state; its
+watchers ask every view to sync with it once the key's handler is done, and each view
+redraws only if it is shown and what it draws changed. Planning, verifying and comparing
+run in workers (child processes) that post their results as messages; the session plans.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from rich.text import Text
 from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
-from textual.widget import Widget
-from textual.widgets import DataTable, Footer, Header, Static, TabbedContent, TabPane
+from textual.message import Message
+from textual.reactive import reactive
+from textual.widgets import DataTable, Header, TabbedContent, TabPane
 
 from ptp_tui.api import METHODS
 from ptp_tui.errors import PtpError
+from ptp_tui.tui.bars import ContextLine, KeyFooter
+from ptp_tui.tui.browse import RunsTable, SegmentsTable
+from ptp_tui.tui.compare import CompareTable
+from ptp_tui.tui.joints import JointsTable
+from ptp_tui.tui.offload import offload
 from ptp_tui.tui.plot import TrajectoryPlot, quantities
 from ptp_tui.tui.screens import HelpScreen, PathPrompt
-from ptp_tui.tui.offload import offload
 from ptp_tui.tui.session import Run, Session, replan
-from ptp_tui.tui.tables import (
-    CompareTable, JointsTable, PagedTable, RunsTable, SegmentsTable, short_source, verdict,
-)
+from ptp_tui.tui.tables import PagedTable, short_source
+from ptp_tui.tui.view import Chosen, View
 from ptp_tui.tui.whatif import WhatIfPanel
 
 VIEWS = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
@@ -35,9 +41,36 @@ RUN = Binding.Group("Run", compact=True)
 PLOT = Binding.Group("Plot", compact=True)
 
 
-def shown(widget: Widget) -> bool:
-    """Whether `widget` is on screen (the views not shown have no area)."""
-    return widget.region.area > 0
+@dataclass
+class Planned(Message):
+    """A pending method was planned (or could not be: `run` is why)."""
+
+    run: Run | str
+
+
+@dataclass
+class Verified(Message):
+    """`run` was verified: the report, or None and why not."""
+
+    run: Run
+    checked: tuple
+
+
+@dataclass
+class Replanned(Message):
+    """Run `index`, which was `run`, re-planned with what-if changes as `new` (or not: `new` is why)."""
+
+    index: int
+    run: Run
+    new: Run | str
+
+
+@dataclass
+class Compared(Message):
+    """`run` and its waypoints planned with the other methods (or not: `runs` is why)."""
+
+    run: Run
+    runs: tuple[Run, ...] | str
 
 
 class PtpApp(App[None]):
@@ -71,16 +104,21 @@ class PtpApp(App[None]):
         *(Binding(str(i + 1), f"view('{v}')", v, show=False) for i, v in enumerate(VIEWS)),
     ]
 
+    current = reactive(0, init=False)  # index of the chosen run
+    segment = reactive(0, init=False)  # index of the chosen segment of that run
+    quantity = reactive("velocity", init=False)
+    joint: reactive[int | None] = reactive(None, init=False)  # None: every joint
+    zoom = reactive(False, init=False)  # the plot shows the chosen segment only
+    doing: reactive[dict[str, str]] = reactive(dict, init=False, always_update=True)  # by worker group
+
     def __init__(self, session: Session) -> None:
         super().__init__()
         self.session = session
-        self.current = 0  # index of the chosen run
-        self.segment = 0  # index of the chosen segment of that run
-        self.quantity = "velocity"
-        self.joint: int | None = None  # None: every joint
-        self.zoom = False  # the plot shows the chosen segment only
-        self.compared: tuple[Run, list[Run]] | None = None  # the last comparison and the run it is of
-        self.busy: dict[str, str] = {}  # what the workers are doing now, by worker group
+        self.compared: tuple[Run, tuple[Run, ...]] | None = None  # the last comparison and the run it is of
+        self.verifying: Run | None = None  # the run a worker verifies now
+        self.comparing: Run | None = None  # the run a worker compares now
+        self.stale = False  # a sync of the views is scheduled
+        self.views: list[View] = []  # every widget drawn from the state
 
     @property
     def run_now(self) -> Run:
@@ -88,7 +126,7 @@ class PtpApp(App[None]):
 
     def compose(self) -> ComposeResult:
         yield Header()
-        yield Static(id="context")
+        yield ContextLine(id="context")
         with TabbedContent(initial="browse"):
             with TabPane("1 Browse", id="browse"):
                 with Horizontal(id="browse-top"):
@@ -105,118 +143,58 @@ class PtpApp(App[None]):
                 yield CompareTable()
             with TabPane("5 What-if", id="whatif-view"):
                 yield WhatIfPanel()
-        yield Footer()
+        yield KeyFooter()
 
     def on_mount(self) -> None:
-        self.show_runs()
+        self.views = [w for w in self.query("*") if isinstance(w, View)]
+        self.readable(self.run_now, tell=True)
+        self.sync_views()
         for note in self.session.notes:
             self.notify(note, title="could not read", severity="warning", timeout=10)
         self.query_one(RunsTable).focus()
         self.start_pending()
 
-    # -- workers: planning and verification never block a key -------------------------------
+    # -- the state, and the views following it ----------------------------------------------
 
-    def set_busy(self, group: str, doing: str | None) -> None:
-        """Show (or, with None, clear) what a worker group is doing, in the context line."""
-        if doing:
-            self.busy[group] = doing
-        else:
-            self.busy.pop(group, None)
-        if self.query("#context"):  # gone when a worker ends while the app closes
-            self.show_context()
-
-    def start_pending(self) -> None:
-        """Plan the first of the methods left for later, unless that is under way."""
-        if self.session.pending and "pending" not in self.busy:
-            plan = self.session.pending[0]
-            self.set_busy("pending", f"planning {plan.args[3]}…")
-            self.plan_pending(plan)
-
-    @work(group="pending")
-    async def plan_pending(self, plan: Callable[[], Run]) -> None:
-        """Plan one pending method in a child process, add the run, then start the next."""
-        try:
-            run: Run | str = await offload(plan)
-        except PtpError as exc:
-            run = str(exc)
-        self.session.pending.pop(0)
-        self.set_busy("pending", None)
-        if isinstance(run, str):
-            self.notify(run, title="could not plan", severity="error", timeout=10)
-        else:
-            self.session.runs.append(run)
-            self.query_one(RunsTable).grow(self.session.runs)
-        self.start_pending()
-
-    @work(exclusive=True, group="verify")
-    async def verify_run(self, run: Run) -> None:
-        """Verify `run` in a child process (seconds on a long motion); choosing another run cancels it."""
-        try:
-            checked = await offload(lambda: run.checked)
-        except PtpError as exc:
-            checked = (None, str(exc))
-        run.keep_check(checked)
-        if run is self.run_now:  # only what shows the verdict: the context line and the joints' torque use
-            self.show_context()
-            for table in filter(shown, self.query(JointsTable)):
-                table.show(run, self.segment)
-
-    @work(exclusive=True, group="replan")
-    async def replan_run(self, index: int, run: Run, changes: dict) -> None:
-        """Re-plan run `index` with the what-if `changes` in a child process; a newer request cancels this one."""
-        self.set_busy("replan", "re-planning…")
-        panel = self.query_one(WhatIfPanel)
-        try:
-            new = await offload(lambda: replan(run, **changes))
-        except PtpError as exc:
-            panel.show(self.run_now)  # the form back to the run's own values
-            panel.show_error(str(exc))
-            return
-        finally:
-            self.set_busy("replan", None)
-        if self.session.runs[index] is run:  # not replaced meanwhile
-            self.session.runs[index] = self.session.adopt(run, new)
-            self.query_one(RunsTable).show(self.session.runs, self.current)
-            self.show_run()
-
-    @work(exclusive=True, group="compare")
-    async def compare(self, index: int, run: Run) -> None:
-        """Plan the other methods of run `index` for the comparison view, in a child process."""
-        self.set_busy("compare", "comparing methods…")
-        try:
-            runs = await offload(lambda: self.session.comparison(index))
-        except PtpError as exc:
-            self.notify(str(exc), title="comparison", severity="error")
-            return
-        finally:
-            self.set_busy("compare", None)
-        if run is self.run_now:
-            self.compared = (run, runs)
-            self.query_one(CompareTable).show(runs, self.segment)
-
-    # -- showing the chosen run and segment ---------------------------------------------
-
-    def show_runs(self) -> None:
-        """Refresh the runs table, then everything about the chosen run."""
-        self.query_one(RunsTable).show(self.session.runs, self.current)
-        self.show_run()
-
-    def show_run(self) -> None:
-        """Refresh the views of the chosen run (its segments, what-if form, comparison)."""
+    def watch_current(self) -> None:
         run = self.run_now
-        if not self.readable(run, tell=True):
+        if self.readable(run, tell=True):
+            self.segment = min(self.segment, run.n_segments - 1)
+            if self.quantity not in quantities(run):
+                self.quantity = "velocity"
+            if self.joint is not None and self.joint >= len(run.trajectory.joint_names):
+                self.joint = None
+        self.changed()
+
+    def changed(self) -> None:
+        """Sync the views once the handler under way is done (a key may change several things: one redraw)."""
+        if not self.stale:
+            self.stale = True
+            self.call_next(self.sync_views)
+
+    watch_segment = watch_quantity = watch_joint = watch_zoom = watch_doing = changed
+
+    def sync_views(self) -> None:
+        """Bring every view in line with the state (those hidden or already showing it do nothing), and start
+        the workers the chosen run still needs."""
+        self.stale = False
+        self.query_one(RunsTable).sync(self.session.runs, self.current)
+        run = self.run_now
+        if not self.readable(run):  # the views keep the last readable run
             return
-        self.segment = min(self.segment, run.n_segments - 1)
         self.sub_title = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else ""
-        if self.quantity not in quantities(run):
-            self.quantity = "velocity"
-        if self.joint is not None and self.joint >= len(run.trajectory.joint_names):
-            self.joint = None
-        self.query_one(SegmentsTable).show(run, self.segment)
-        self.query_one(WhatIfPanel).show(run)
-        if not run.is_checked:
+        comparing = self.query_one(TabbedContent).active == "compare-view"
+        compared = self.compared[1] if self.compared and self.compared[0] is run else None
+        chosen = Chosen(run, self.segment, self.quantity, self.joint, self.zoom, run.is_checked, compared,
+                        tuple(self.doing.values()))
+        for view in self.views:
+            view.sync(chosen)
+        if not run.is_checked and self.verifying is not run:
+            self.verifying = run
             self.verify_run(run)
-        self.show_segment()
+        if comparing and compared is None and self.comparing is not run:
+            self.comparing = run
+            self.compare(self.current, run)
 
     def readable(self, run: Run, tell: bool = False) -> bool:
         """Whether `run`'s trajectory can be read (written results are read when first shown); `tell` says why not."""
@@ -228,63 +206,102 @@ class PtpApp(App[None]):
             return False
         return True
 
-    def show_segment(self) -> None:
-        """Refresh what depends on the chosen segment: context line, joints, plot, comparison."""
-        run = self.run_now
-        if not self.readable(run):
-            return
-        k = self.segment
-        self.show_context()
-        self.query_one(SegmentsTable).go(k)
-        for table in filter(shown, self.query(JointsTable)):  # a hidden view is drawn when it is shown
-            table.show(run, k)
-        for plot in filter(shown, self.query(TrajectoryPlot)):
-            plot.draw(run, k, self.quantity, self.joint, self.zoom)
-        if self.query_one(TabbedContent).active == "compare-view":
-            self.show_comparison()
+    def set_busy(self, group: str, doing: str | None) -> None:
+        """Show (or, with None, clear) what a worker group is doing, in the context line."""
+        busy = {**self.doing, group: doing}
+        self.doing = {g: d for g, d in busy.items() if d}
 
-    def show_context(self) -> None:
-        """The context line: the run, its verdict, the chosen segment, then its source and what is running
-        (it wraps onto a second line on a narrow terminal rather than lose the failing segment)."""
-        run = self.run_now
-        if not self.readable(run):
-            return
-        k = self.segment
-        busy = [(f" · {doing}", "italic yellow") for doing in self.busy.values() if doing]
-        self.query_one("#context", Static).update(
-            Text.assemble(
-                f"{run.method}{' (what-if)' if run.original else ''} · {run.total_time:.4f} s · ",
-                *verdict(run),
-                f"segment {k + 1}/{run.n_segments}: {run.trajectory.durations[k]:.4f} s · {short_source(run.source)}",
-                *busy,
-            )
-        )
+    # -- workers: planning and verification in child processes, never blocking a key ------
 
-    def show_comparison(self) -> None:
-        """Compare the chosen run with the other methods (planned once per run in a worker, then kept)."""
-        run = self.run_now
-        if self.compared is None or self.compared[0] is not run:
-            self.query_one(CompareTable).clear()
-            self.compare(self.current, run)
-            return
-        self.query_one(CompareTable).show(self.compared[1], self.segment)
+    def start_pending(self) -> None:
+        """Plan the first of the methods left for later, unless that is under way."""
+        if self.session.pending and "pending" not in self.doing:
+            plan = self.session.pending[0]
+            self.set_busy("pending", f"planning {plan.args[3]}…")
+            self.plan_pending(plan)
+
+    @work(group="pending")
+    async def plan_pending(self, plan: Callable[[], Run]) -> None:
+        """Plan one pending method in a child process."""
+        try:
+            self.post_message(Planned(await offload(plan)))
+        except PtpError as exc:
+            self.post_message(Planned(str(exc)))
+
+    def on_planned(self, message: Planned) -> None:
+        self.session.pending.pop(0)
+        self.set_busy("pending", None)
+        if isinstance(message.run, str):
+            self.notify(message.run, title="could not plan", severity="error", timeout=10)
+        else:
+            self.session.runs.append(message.run)
+            self.query_one(RunsTable).sync(self.session.runs, self.current)
+        self.start_pending()
+
+    @work(exclusive=True, group="verify")
+    async def verify_run(self, run: Run) -> None:
+        """Verify `run` in a child process (seconds on a long motion); verifying another run cancels it."""
+        try:
+            checked = await offload(lambda: run.checked)
+        except PtpError as exc:
+            checked = (None, str(exc))
+        self.post_message(Verified(run, checked))
+
+    def on_verified(self, message: Verified) -> None:
+        message.run.keep_check(message.checked)
+        self.verifying = None if self.verifying is message.run else self.verifying
+        if message.run is self.run_now:
+            self.changed()
+
+    @work(exclusive=True, group="replan")
+    async def replan_run(self, index: int, run: Run, changes: dict) -> None:
+        """Re-plan run `index` with the what-if `changes` in a child process; a newer request cancels this one."""
+        self.set_busy("replan", "re-planning…")
+        try:
+            new: Run | str = await offload(lambda: replan(run, **changes))
+        except PtpError as exc:
+            new = str(exc)
+        finally:
+            self.set_busy("replan", None)
+        self.post_message(Replanned(index, run, new))
+
+    def on_replanned(self, message: Replanned) -> None:
+        panel = self.query_one(WhatIfPanel)
+        if isinstance(message.new, str):
+            panel.show(self.run_now)  # the form back to the run's own values
+            panel.show_error(message.new)
+        elif self.session.runs[message.index] is message.run:  # not replaced meanwhile
+            self.session.runs[message.index] = self.session.adopt(message.run, message.new)
+            self.changed()
+
+    @work(exclusive=True, group="compare")
+    async def compare(self, index: int, run: Run) -> None:
+        """Plan the other methods of run `index` for the comparison view, in a child process."""
+        self.set_busy("compare", "comparing methods…")
+        try:
+            runs: tuple[Run, ...] | str = tuple(await offload(lambda: self.session.comparison(index)))
+        except PtpError as exc:
+            runs = str(exc)
+        finally:
+            self.set_busy("compare", None)
+        self.post_message(Compared(run, runs))
+
+    def on_compared(self, message: Compared) -> None:
+        self.comparing = None if self.comparing is message.run else self.comparing
+        if isinstance(message.runs, str):
+            self.notify(message.runs, title="comparison", severity="error")
+        else:
+            self.compared = (message.run, message.runs)
+            self.changed()
 
     # -- events from the views ------------------------------------------------------------
 
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
-        row = event.cursor_row
-        if event.data_table.id == "runs":
-            if self.query_one(RunsTable).index_at(row) != self.current:
-                self.current = self.query_one(RunsTable).index_at(row)
-                self.show_run()
-        elif event.data_table.id == "segments":
-            if self.query_one(SegmentsTable).index_at(row) != self.segment:
-                self.segment = self.query_one(SegmentsTable).index_at(row)
-                self.show_segment()
-        elif event.data_table.id == "compare" and row != self.segment:
-            if row < self.run_now.n_segments:  # the comparison's last row is the total
-                self.segment = row
-                self.show_segment()
+        table = event.data_table
+        if table.id == "runs":
+            self.current = self.query_one(RunsTable).index_at(event.cursor_row)
+        elif isinstance(table, PagedTable) and table.index_at(event.cursor_row) < self.run_now.n_segments:
+            self.segment = table.index_at(event.cursor_row)  # segments, compare (its last row: the total), what-if
 
     def on_paged_table_turn(self, event: PagedTable.Turn) -> None:
         if event.table.id == "runs":
@@ -298,13 +315,11 @@ class PtpApp(App[None]):
         elif event.data_table.id == "segments":
             self.action_view("joints-view")
 
-    def on_tabbed_content_tab_activated(self, event: TabbedContent.TabActivated) -> None:
-        self.call_after_refresh(self.show_segment)  # once laid out, the view's tables and plots are shown
-        if event.pane.id == "whatif-view":
-            self.call_after_refresh(lambda: self.query_one(WhatIfPanel).show(self.run_now))
+    def on_tabbed_content_tab_activated(self) -> None:
+        self.changed()  # the view shown syncs
 
     def on_resize(self) -> None:
-        self.call_after_refresh(self.show_segment)  # from 140x40 Browse shows the joints and the plot too
+        self.call_after_refresh(self.changed)  # from 140x40 Browse shows the joints and the plot too
 
     def on_what_if_panel_request(self, request: WhatIfPanel.Request) -> None:
         if self.run_now.robot is None:
@@ -330,14 +345,11 @@ class PtpApp(App[None]):
         if self.run_now.n_segments == 1:
             self.notify("this trajectory has one segment")
         self.segment = (self.segment + step) % self.run_now.n_segments
-        self.show_segment()
 
     def action_run(self, step: int) -> None:
         if len(self.session.runs) == 1:
             self.notify("one trajectory is open; o opens more")
         self.current = (self.current + step) % len(self.session.runs)
-        self.query_one(RunsTable).go(self.session.runs, self.current)
-        self.show_run()
 
     def action_quantity(self, quantity: str) -> None:
         run = self.run_now
@@ -347,27 +359,24 @@ class PtpApp(App[None]):
             return
         self.quantity = quantity
         self.action_view("plot-view")
-        self.show_segment()
 
     def action_zoom(self) -> None:
         """Zoom the plot to the chosen segment, or back out to the whole motion."""
         self.zoom = not self.zoom
         self.action_view("plot-view")
-        self.show_segment()
 
     def action_joint(self, step: int) -> None:
         """Cycle the plotted joint through all joints (None) and each joint in turn."""
         choices = [None, *range(len(self.run_now.trajectory.joint_names))]
         self.joint = choices[(choices.index(self.joint) + step) % len(choices)]
         self.action_view("plot-view")
-        self.show_segment()
 
     def action_reset(self) -> None:
         if self.run_now.original is None:
             self.notify("nothing to reset: the trajectory is as opened", title="r")
             return
         self.session.reset(self.current)
-        self.show_runs()
+        self.changed()
 
     def action_save(self) -> None:
         run = self.run_now
@@ -407,7 +416,6 @@ class PtpApp(App[None]):
                 later=True,
             )
         self.current = before
-        self.show_runs()
         self.start_pending()
         more = f", {len(self.session.pending)} more planning" if self.session.pending else ""
         return f"opened {len(added)} trajectories from {path}{more}"

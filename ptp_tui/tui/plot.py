@@ -1,26 +1,30 @@
 """The plot panel: one quantity of one joint or all joints against time, with limit lines.
 
 `curves`, `limit_lines` and `clip` prepare plain arrays from a run (tested
-without a terminal); `TrajectoryPlot` draws them with plotext through textual-plotext.
+without a terminal); `TrajectoryPlot` draws them with plotext through textual-plotext,
+with as many points as the canvas can show (plotext's cost grows with them).
 """
 
 from __future__ import annotations
 
+from typing import Hashable
+
 import numpy as np
 from rich.text import Text
-from textual.app import ComposeResult
+from textual.app import ComposeResult, RenderResult
 from textual.containers import Vertical
 from textual.widgets import Static
 from textual_plotext import PlotextPlot
 
 from ptp_tui.tui.session import Run
+from ptp_tui.tui.view import Chosen, View
 
 QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 UNITS = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "jerk": "rad/s³", "torque": "N m"}
 # Six colours told apart on dark terminals and by colour-blind readers (Okabe and Ito's palette, RGB).
 COLORS = ((86, 180, 233), (230, 159, 0), (0, 158, 115), (240, 228, 66), (213, 94, 0), (204, 121, 167))
 HIGHLIGHT = "white"
-SAMPLES = 400  # points across the plotted time, on top of the phase boundaries (a braille canvas is 2 per column)
+SAMPLES = 400  # points across the plotted time, on top of the phase boundaries (the app: 2 per canvas column)
 STEPS = 100  # segments up to which limit lines are drawn as exact steps; beyond, sampled at SAMPLES times
 
 
@@ -57,9 +61,9 @@ def clip(t: np.ndarray, v: np.ndarray, start: float, end: float) -> tuple[np.nda
     return np.concatenate([[start], t[inside], [end]]), np.concatenate([ends[:1], v[inside], ends[1:]])
 
 
-def limit_lines(run: Run, quantity: str, joint: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The (t, value) polylines of `joint`'s limits: per-segment steps at ± the limit, position bounds,
-    or ± rated torque."""
+def limit_lines(run: Run, quantity: str, joint: int, samples: int = SAMPLES) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The (t, value) polylines of `joint`'s limits: per-segment steps at ± the limit (beyond STEPS segments,
+    its value at `samples` even times), position bounds, or ± rated torque."""
     traj = run.trajectory
     ends = traj.waypoint_times
     if quantity == "torque":
@@ -75,7 +79,7 @@ def limit_lines(run: Run, quantity: str, joint: int) -> list[tuple[np.ndarray, n
     limit = {"velocity": traj.limits.velocity, "acceleration": traj.limits.acceleration, "jerk": traj.limits.jerk}
     levels = limit[quantity][:, joint]
     if len(levels) > STEPS:  # more steps than the screen can show: the limit at evenly spaced times
-        t = np.linspace(ends[0], ends[-1], SAMPLES)
+        t = np.linspace(ends[0], ends[-1], samples)
         level = levels[np.clip(np.searchsorted(ends, t, side="right") - 1, 0, len(levels) - 1)]
     else:
         level, t = np.repeat(levels, 2), np.repeat(ends, 2)[1:-1]
@@ -97,10 +101,27 @@ def legend(names: tuple[str, ...], joints: list[int]) -> Text:
 
 
 class Curves(PlotextPlot):
-    """The plotext canvas of a `TrajectoryPlot`."""
+    """The plotext canvas of a `TrajectoryPlot`: its figure is built once per drawing and size, not again on
+    every repaint of the screen."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.figure = 0  # counts the drawings
+        self.built: tuple[Hashable, RenderResult] | None = None
+
+    def changed(self) -> None:
+        """The figure was drawn anew: build it at the next repaint."""
+        self.figure += 1
+        self.refresh()
+
+    def render(self) -> RenderResult:
+        key = (self.figure, self.size, self.app.theme)
+        if self.built is None or self.built[0] != key:
+            self.built = (key, super().render())
+        return self.built[1]
 
 
-class TrajectoryPlot(Vertical):
+class TrajectoryPlot(View, Vertical):
     """One quantity against time; the chosen segment between two vertical lines (or zoomed to); limits as
     dotted lines; the legend above the canvas."""
 
@@ -110,20 +131,27 @@ class TrajectoryPlot(Vertical):
         yield Static(classes="legend")
         yield Curves()
 
-    def draw(self, run: Run, segment: int, quantity: str, joint: int | None, zoom: bool = False) -> None:
-        """Plot `quantity` of `joint` (None: every joint) along the whole run, highlighting (or zoomed to) `segment`."""
+    def key(self, chosen: Chosen) -> Hashable:
+        c = chosen
+        return c.run, c.segment, c.quantity, c.joint, c.zoom, self.query_one(Curves).size
+
+    def draw(self, chosen: Chosen) -> None:
+        """Plot the chosen quantity and joint (None: every joint) along the whole run, highlighting (or zoomed
+        to) the chosen segment, with two points per column of the canvas (its braille resolution)."""
+        run, segment, quantity, joint, zoom = chosen.run, chosen.segment, chosen.quantity, chosen.joint, chosen.zoom
         traj = run.trajectory
         canvas = self.query_one(Curves)
+        samples = 2 * max(canvas.size.width, 20)
         plt = canvas.plt
         plt.clear_figure()
         start, end = segment_window(run, segment)
         window = (start, end) if zoom else (0.0, traj.total_time)
-        t, values = curves(run, quantity, window=window if zoom else None)
+        t, values = curves(run, quantity, samples, window=window if zoom else None)
         joints = list(range(len(traj.joint_names))) if joint is None else [joint]
         for i in joints:
             color = COLORS[i % len(COLORS)]
             plt.plot(t, values[:, i], marker="braille", color=color)
-            for lt, lv in limit_lines(run, quantity, i):  # clipped: plotext draws a line's whole length
+            for lt, lv in limit_lines(run, quantity, i, samples // 2):  # clipped: plotext draws a whole line
                 plt.plot(*clip(lt, lv, *window), marker="dot", color=color)
         if not zoom:
             plt.vline(start, HIGHLIGHT)
@@ -139,4 +167,4 @@ class TrajectoryPlot(Vertical):
         plt.title(f"{quantity} {UNITS[quantity]} of {who}; segment {segment + 1}: {start:.3f} to {end:.3f} s{zoomed}")
         plt.xlabel("t s")
         self.query_one(Static).update(legend(traj.joint_names, joints))
-        canvas.refresh()
+        canvas.changed()

@@ -18,7 +18,7 @@ import numpy as np
 from ptp_tui.api import METHODS
 from ptp_tui.continuous import ContinuousTrajectory, Zone, parse_zone
 from ptp_tui.errors import PtpError
-from ptp_tui.options import PlanOptions
+from ptp_tui.options import PlanOptions, check_options
 from ptp_tui.pipeline import plan_file
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
@@ -30,9 +30,10 @@ EXAMPLE = package_data("jobs") / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Run:
-    """One trajectory on screen and what it was planned with (robot None: unknown, so no what-if)."""
+    """One trajectory on screen and what it was planned with (robot None: unknown, so no what-if); runs are
+    equal only to themselves, so the views can tell a re-planned run from the one they show."""
 
     source: str
     plan: Trajectory | ContinuousTrajectory | Written  # written results are read when first shown
@@ -195,12 +196,10 @@ class Session:
     ) -> Run:
         """`positions` planned on `robot` with `method`, as a run (the one way the TUI plans)."""
         config = None if robot.has_dynamics else (config or robot.default_config)
-        zone = parse_zone(tolerance) if blend == "zone" and tolerance is not None else None
-        if method == "continuous" and blend == "zone" and zone is None:
-            raise PtpError("zone blending needs a tolerance: rad (0.01), rad per joint (0.01,0.02,...) or 10%")
         safe = torque_safe and robot.has_dynamics
-        options = PlanOptions((method,), config, accel, blend, zone, torque_safe=safe, verify=False)
+        options = plan_options(method, config, accel, blend, tolerance, safe)
         traj = plan_file(robot, positions, options).runs[0].trajectory
+        zone = parse_zone(tolerance) if blend == "zone" and tolerance is not None else None
         return Run(source, traj, robot, config, accel, blend, zone, tolerance, safe)
 
     def add_results(self, folder: str | Path) -> list[Run]:
@@ -296,16 +295,10 @@ def replan(
     torque_safe: bool | None = None,
 ) -> Run:
     """The run planned again on its waypoints with the given parameters changed."""
-    from ptp_tui.continuous import BLENDS
-
     if run.robot is None:
         raise PtpError(f"{run.source}: what-if needs the robot the results were planned with ({run.note})")
     method = method or run.method
-    if method not in METHODS:
-        raise PtpError(f"method {method!r} is unknown; expected one of {', '.join(METHODS)}")
     blend = blend or run.blend
-    if blend not in BLENDS:
-        raise PtpError(f"blend {blend!r} is unknown; expected one of {', '.join(BLENDS)}")
     bot = run.robot
     if torque_margin is not None:
         margin = _number("torque margin", torque_margin)
@@ -318,15 +311,23 @@ def replan(
             raise PtpError(f"acceleration time must be positive (seconds), got {time:g}")
         bot = replace(bot, accel_time=time)
     tolerance = run.tolerance if tolerance is None else (tolerance.strip() or None)
-    if method == "continuous" and blend == "zone" and tolerance is None:
-        raise PtpError(
-            f"{run.source}: zone blending needs a tolerance (written results keep only the deviation allowed at "
-            "each waypoint): give rad (0.01), rad per joint (0.01,0.02,...) or a percentage (10%)"
-        )
     safe = run.torque_safe if torque_safe is None else bool(torque_safe)
     return Session.planned(
         run.source, run.trajectory.waypoints, bot, method, config or run.config, accel or run.accel, blend, tolerance, safe
     )
+
+
+def plan_options(
+    method: str, config: str | None, accel: str, blend: str, tolerance: str | None, torque_safe: bool
+) -> PlanOptions:
+    """The options of planning one run, checked as `ptp plan` checks its own (options.check_options): blend and
+    tolerance count for the continuous method only, the tolerance for zone blending only."""
+    continuous = method == "continuous"
+    options = PlanOptions(
+        (method,), config, accel, blend if continuous else "through",
+        tolerance if continuous and blend == "zone" else None, torque_safe=torque_safe, verify=False,
+    )
+    return check_options(options, where="what-if")
 
 
 def _number(what: str, value: Any) -> float:

@@ -1,28 +1,23 @@
-"""The data tables of the TUI: runs, segments of a run, joints of a segment, method comparison, what-if.
+"""What every table of the TUI shares: the cell formats, the verdict words, and the (paged) row-cursor table.
 
-Each table only formats what a `Run` (or the library's summaries) already holds. A
-point-to-point run shows its scale factors; a continuous run, which has none, shows
-how it passes each waypoint (velocity, acceleration, deviation) instead.
+The tables of each view live with their view (browse, joints, compare, whatif); each
+only formats what a `Run` (or the library's summaries) already holds.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Hashable
 
 import numpy as np
-
 from rich.text import Text
 from textual.message import Message
 from textual.widgets import DataTable
 
-from ptp_tui.api import segment_summary, trajectory_summary
-from ptp_tui.report import time_ratios
 from ptp_tui.tui.session import Run
-from ptp_tui.verify import VerifyReport
+from ptp_tui.tui.view import Chosen, View
 
 BOUND = "bold yellow"  # a scale factor below 1: this joint's limit shapes the segment
-MAX_JOINT = "bold cyan"
 
 
 def short_source(source: str) -> str:
@@ -128,7 +123,14 @@ class PagedTable(Table):
 
     def on_page(self, index: int, total: int) -> bool:
         """Whether item `index` of `total` is on the page shown (then a cursor move is enough)."""
-        return self.total == total and self.first <= index < self.first + self.row_count
+        return self.total == total and self.first <= index < min(self.first + self.PAGE, total)
+
+    def turn(self, total: int, current: int, rows: Callable[[int, int], list[list]]) -> None:
+        """Put the cursor on item `current`, showing its page first when it is not the one shown."""
+        if self.on_page(current, total):
+            self.move_to(current - self.first)
+        else:
+            self.page(total, current, rows)
 
     def index_at(self, row: int) -> int:
         return self.first + row
@@ -146,181 +148,26 @@ class PagedTable(Table):
             super().action_cursor_up()
 
 
-class RunsTable(PagedTable):
-    """Every trajectory on screen, a page of PAGE rows at a time: source, method, segments, total time, robot;
-    "was" marks a what-if change."""
-
-    PAGE = 200  # 20,000 runs in one table would cost every key
-
-    def __init__(self) -> None:
-        super().__init__("#", "source", "method", "seg", "total s", "robot", "what-if", id="runs")
-
-    def show(self, runs: list[Run], current: int) -> None:
-        """Show the page that holds run `current`, the cursor on it."""
-        self.page(len(runs), current, lambda a, b: [_run_row(i, runs[i]) for i in range(a, b)])
-
-    def go(self, runs: list[Run], current: int) -> None:
-        """Put the cursor on run `current`, turning the page only when it lies on another one."""
-        if self.on_page(current, len(runs)):
-            self.move_to(current - self.first)
-        else:
-            self.show(runs, current)
-
-    def grow(self, runs: list[Run]) -> None:
-        """Take in the runs added at the end of `runs`: only those that land on the page shown are drawn."""
-        for i in range(self.total, min(len(runs), self.first + self.PAGE)):
-            self.add_row(*_run_row(i, runs[i]))
-        self.total = len(runs)
-
-
-def _run_row(i: int, run: Run) -> list:
-    robot = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else "?"
-    method = run.method + (f" ({run.blend})" if run.continuous else "") + (" safe" if run.torque_safe else "")
-    changed = f"was {run.original.total_time:.4f}" if run.original else ""
-    return [i + 1, short_source(run.source), method, run.n_segments, number(run.total_time), robot, changed]
-
-
-class SegmentsTable(PagedTable):
-    """One row per segment, a page at a time: timing and either the max-displacement joint, operational scale
-    factors and limiting joints (point-to-point), or the fastest joint and largest deviation where it ends
-    (continuous)."""
+class SegmentPages(View, PagedTable):
+    """The chosen run's segments a page at a time, the cursor on the chosen segment."""
 
     PAGE = 50  # Textual fills 500 rows in ~150 ms: a page keeps a change of trajectory or page cheap
+    run: Run | None = None  # the run whose segments are shown
 
-    POINT_TO_POINT = (
-        "seg", "start s", "time s", "max", "disp rad", "VSF_o", "ASF_o", "JSF_o", "limited by",
-        "v rad/s", "a rad/s²", "j rad/s³",
-    )
-    CONTINUOUS = ("seg", "start s", "time s", "disp rad", "end |q'| rad/s", "joint", "end |dev| rad")
+    def key(self, chosen: Chosen) -> Hashable:
+        return chosen.run, chosen.segment
 
-    def __init__(self) -> None:
-        super().__init__(*self.POINT_TO_POINT, id="segments")
-        self.run: Run | None = None
+    def draw(self, chosen: Chosen) -> None:
+        """Put the cursor on the chosen segment, drawing its page first if another run or page is shown."""
+        run = chosen.run
+        if run is not self.run:
+            self.run, self.total = run, -1  # no page of this run is shown yet
+            self.columns_for(run)
+        self.turn(run.n_segments, chosen.segment, lambda a, b: self.segment_rows(run, np.arange(a, b)))
 
-    def show(self, run: Run, current: int) -> None:
-        """Show the page of `run`'s segments that holds segment `current`, the cursor on it."""
-        self.run = run
-        self.set_columns(self.CONTINUOUS if run.continuous else self.POINT_TO_POINT)
-        row = _continuous_segment if run.continuous else _segment
+    def columns_for(self, run: Run) -> None:
+        """Set the columns `run` needs (the same for every run, unless a table says otherwise)."""
 
-        def rows(start: int, stop: int) -> list[list]:
-            return [row(s) for s in segment_summary(run.trajectory, np.arange(start, stop))]
-
-        self.page(run.n_segments, current, rows)
-
-    def go(self, segment: int) -> None:
-        """Put the cursor on `segment` of the run shown, turning the page only when it lies on another one."""
-        if self.run is not None and not self.on_page(segment, self.run.n_segments):
-            self.show(self.run, segment)
-        else:
-            self.move_to(segment - self.first)
-
-
-def _segment(s: dict) -> list:
-    limited = " ".join(f"{q}:{j}" for q, j in s["limited_by"].items()) or "-"
-    return [
-        s["segment"], number(s["start_time"], 3), number(s["duration"]), s["max_joint"] or "-",
-        number(s["displacement"]), factor(s["vsf_o"]), factor(s["asf_o"]), factor(s["jsf_o"]), limited,
-        number(s["planned_velocity"], 3), number(s["planned_acceleration"], 3), number(s["planned_jerk"], 2),
-    ]
-
-
-def _continuous_segment(s: dict) -> list:
-    speeds = s["end_velocity"]
-    fastest = max(speeds, key=lambda j: abs(speeds[j]))
-    deviation = max(abs(d) for d in s["end_deviation"].values())
-    return [
-        s["segment"], number(s["start_time"], 3), number(s["duration"]), number(s["displacement"]),
-        number(abs(speeds[fastest]), 3), fastest if round(speeds[fastest], 3) else "-", number(deviation, 6),
-    ]
-
-
-class JointsTable(Table):
-    """One row per joint of the chosen segment: displacement, the limits planned against, then DSF and the
-    scale factors (point-to-point) or the passing velocity, acceleration and deviation at the segment's end
-    (continuous), and the positions; with a dynamic model the peak torque over rated torque comes right after
-    the joint, so it stays in sight on a narrow terminal."""
-
-    POINT_TO_POINT = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
-    CONTINUOUS = ("joint", "Δq rad", "v lim", "a lim", "j lim", "end q'", "end q''", "end dev")
-    TORQUE = ("τ/rated",)
-    POSITIONS = ("q0 rad", "q1 rad")
-
-    def __init__(self, id: str, classes: str | None = None) -> None:
-        super().__init__(*self.POINT_TO_POINT, *self.POSITIONS, id=id, classes=classes)
-
-    def show(self, run: Run, segment: int) -> None:
-        traj, k = run.trajectory, segment
-        report = run.verification if run.is_checked else None  # verification runs in a worker
-        torque = run.has_torque
-        head = self.CONTINUOUS if run.continuous else self.POINT_TO_POINT
-        self.set_columns((head[0], *(self.TORQUE if torque else ()), *head[1:], *self.POSITIONS))
-        lim = traj.limits
-        rows = []
-        for i, name in enumerate(traj.joint_names):
-            limits = [limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), limit(lim.jerk[k, i])]
-            if run.continuous:
-                end = traj.passing
-                middle = [
-                    number(traj.displacement[k, i]), *limits, number(end.qd[k + 1, i], 3),
-                    number(end.qdd[k + 1, i], 2), number(traj.deviation[k + 1, i], 6),
-                ]
-                label = Text(name)
-            else:
-                middle = [
-                    number(traj.displacement[k, i]), number(traj.dsf[k, i], 3), *limits,
-                    factor(traj.vsf[k, i]), factor(traj.asf[k, i]), factor(traj.jsf[k, i]),
-                ]
-                label = Text(name, style=MAX_JOINT if i == traj.max_joint[k] else "")
-            tau = [_torque_use(report, k, i)] if torque else []
-            rows.append([label, *tau, *middle, number(traj.waypoints[k, i]), number(traj.waypoints[k + 1, i])])
-        self.fill(rows, self.cursor_row)
-
-
-def _torque_use(report: VerifyReport | None, segment: int, joint: int) -> Text:
-    """The joint's peak torque over rated torque in the segment; "…" while verification runs."""
-    if report is None or "torque" not in report.quantities:
-        return Text("…", justify="right")
-    return use(report.utilisation[report.row("torque"), segment, joint])
-
-
-class CompareTable(Table):
-    """Time per segment and in total of every method, and each one's ratio to the first (proposed)."""
-
-    def __init__(self) -> None:
-        super().__init__(id="compare")  # columns depend on the methods compared: set in `show`
-
-    def show(self, runs: list[Run], segment: int) -> None:
-        summaries = [trajectory_summary(r.trajectory, r.source) for r in runs]
-        table = time_ratios(summaries)
-        methods = table["methods"]
-        first = methods[0]
-        ratio_key = "ratio_to_" + first
-        self.set_columns(("seg", *(f"{m} s" for m in methods), *(f"{m}/{first}" for m in methods[1:])))
-
-        def row(label: object, times: dict[str, float], ratios: dict[str, float | None]) -> list:
-            ratio_cells = [Text("-" if ratios[m] is None else f"{ratios[m]:.3f}", justify="right") for m in methods[1:]]
-            return [label, *(number(times[m]) for m in methods), *ratio_cells]
-
-        rows = [row(s["segment"], s["times"], s[ratio_key]) for s in table["segments"]]
-        rows.append(row(Text("total", style="bold"), table["total"], table["total_ratio"]))
-        self.fill(rows, segment)
-
-
-class WhatIfTable(Table):
-    """Per segment of a what-if run: its time against the run as opened, and its operational factors."""
-
-    def __init__(self) -> None:
-        super().__init__("seg", "time s", "was s", "change", "VSF_o", "ASF_o", "JSF_o", id="whatif-segments")
-
-    def show(self, run: Run) -> None:
-        before = (run.original or run).trajectory.durations
-        rows = []
-        for s in segment_summary(run.trajectory):
-            k = s["segment"] - 1
-            change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
-            rows.append([
-                k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
-                *(factor(s.get(key)) for key in ("vsf_o", "asf_o", "jsf_o")),
-            ])
-        self.fill(rows, self.cursor_row)
+    def segment_rows(self, run: Run, take: np.ndarray) -> list[list]:
+        """The rows of `run`'s segments at the indices `take`."""
+        raise NotImplementedError

@@ -9,8 +9,10 @@ red under the form and change nothing.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Hashable
 
+import numpy as np
+from rich.text import Text
 from textual import events, on
 from textual.app import ComposeResult
 from textual.binding import Binding
@@ -18,11 +20,12 @@ from textual.containers import Grid, Horizontal, Vertical
 from textual.message import Message
 from textual.widgets import Button, Input, Label, Select, Static
 
-from ptp_tui.api import METHODS
-from ptp_tui.continuous import BLENDS
-from ptp_tui.limits import ACCEL_MODES
-from ptp_tui.tui.session import Run
-from ptp_tui.tui.tables import WhatIfTable, short_source
+from ptp_tui.api import METHODS, segment_summary
+from ptp_tui.errors import PtpError
+from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES
+from ptp_tui.tui.session import Run, plan_options
+from ptp_tui.tui.tables import SegmentPages, factor, number, short_source
+from ptp_tui.tui.view import Chosen, View
 
 
 class Field(Input):
@@ -64,9 +67,30 @@ SELECTS = {
 TEXTS = {"wi-margin": "torque_margin", "wi-time": "accel_time", "wi-tolerance": "tolerance"}
 
 
-class WhatIfPanel(Vertical):
+class WhatIfTable(SegmentPages):
+    """Per segment of a what-if run, a page at a time: its time against the run as opened, and its operational
+    factors."""
+
+    def __init__(self) -> None:
+        super().__init__("seg", "time s", "was s", "change", "VSF_o", "ASF_o", "JSF_o", id="whatif-segments")
+
+    def segment_rows(self, run: Run, take: np.ndarray) -> list[list]:
+        before = (run.original or run).trajectory.durations
+        out = []
+        for s in segment_summary(run.trajectory, take):
+            k = s["segment"] - 1
+            change = (s["duration"] / before[k] - 1.0) * 100.0 if before[k] > 0 else 0.0
+            out.append([
+                k + 1, number(s["duration"]), number(before[k]), Text(f"{change:+.2f} %", justify="right"),
+                *(factor(s.get(key)) for key in ("vsf_o", "asf_o", "jsf_o")),
+            ])
+        return out
+
+
+class WhatIfPanel(View, Vertical):
     """A form over the chosen run's planning parameters (every option `ptp plan` has), with its effect on the
-    total time. It shows the run's own settings; only a change the user makes posts a request."""
+    total time. It shows the run's own settings; only a change the user makes, checked as `ptp plan` checks its
+    options, posts a request."""
 
     class Request(Message):
         """The user changed a parameter to a valid value: re-plan with `changes`."""
@@ -85,7 +109,7 @@ class WhatIfPanel(Vertical):
             yield Label("configuration")
             yield Select([], prompt="-", compact=True, id="wi-config")
             yield Label("acceleration mode")
-            yield Select([(a, a) for a in ACCEL_MODES], allow_blank=False, compact=True, id="wi-accel")
+            yield Select([(a, a) for a in ACCEL_NAMES], allow_blank=False, compact=True, id="wi-accel")
             yield Label("torque margin")
             yield NumberField(0.05, 0.0, 0.95, id="wi-margin")
             yield Label("accel time s")
@@ -93,7 +117,7 @@ class WhatIfPanel(Vertical):
             yield Label("torque-safe")
             yield Select([("off", False), ("on", True)], allow_blank=False, compact=True, id="wi-safe")
             yield Label("blend")
-            yield Select([(b, b) for b in BLENDS], allow_blank=False, compact=True, id="wi-blend")
+            yield Select([(b, b) for b in BLEND_NAMES], allow_blank=False, compact=True, id="wi-blend")
             yield Label("tolerance")
             yield Field(compact=True, restrict=r"[0-9.,%eE+-]*", placeholder="0.01 | 10%", id="wi-tolerance")
         with Horizontal(id="whatif-result-row"):
@@ -103,6 +127,17 @@ class WhatIfPanel(Vertical):
         yield Static(id="whatif-error")
         yield Static(id="whatif-note")
         yield WhatIfTable()
+
+    def key(self, chosen: Chosen) -> Hashable:
+        return chosen.run
+
+    def draw(self, chosen: Chosen) -> None:
+        self.show(chosen.run)
+
+    def sync(self, chosen: Chosen) -> None:
+        """The form for the chosen run, and its table at the chosen segment."""
+        super().sync(chosen)
+        self.query_one(WhatIfTable).sync(chosen)
 
     def show(self, run: Run) -> None:
         """Fill the form with `run`'s parameters and say what its changes did."""
@@ -135,8 +170,6 @@ class WhatIfPanel(Vertical):
             self.query_one(wid).disabled = not usable
         self.query_one("#whatif-note", Static).update(_note(run))
         self.query_one("#whatif-result", Static).update(_effect(run))
-        if self.region.area:  # a table of every segment costs; hidden, it is filled when the view is shown
-            self.query_one(WhatIfTable).show(run)
 
     def show_busy(self) -> None:
         """Say that the change is being planned (it runs in a worker; keys keep working)."""
@@ -149,9 +182,17 @@ class WhatIfPanel(Vertical):
         error.display = bool(message)
 
     def ask(self, **changes: Any) -> None:
-        """Request a re-plan with `changes`, unless they are what the run has already."""
-        if self.run is not None and not self.run.has(**changes):
-            self.post_message(self.Request(changes))
+        """Request a re-plan with `changes`, unless they are what the run has already; options `ptp plan` would
+        refuse are shown in red instead (its own check, options.check_options)."""
+        if self.run is None or self.run.has(**changes):
+            return
+        wanted = {**self.run.settings(), **changes}
+        try:
+            plan_options(*(wanted[k] for k in ("method", "config", "accel", "blend", "tolerance", "torque_safe")))
+        except PtpError as exc:
+            self.show_error(str(exc))
+            return
+        self.post_message(self.Request(changes))
 
     def on_select_changed(self, event: Select.Changed) -> None:
         # a late message of an earlier value (the Select's own start-up, a refill) is not the user's choice
@@ -160,9 +201,7 @@ class WhatIfPanel(Vertical):
         tolerance = self.query_one("#wi-tolerance", Input)
         if event.select.id == "wi-blend" and event.value == "zone" and not tolerance.value.strip():
             tolerance.disabled = False
-            tolerance.focus()
-            self.show_error("zone blending needs a tolerance: type it (0.01 rad, 0.01,0.02,... per joint, or 10%)")
-            return
+            tolerance.focus()  # the check's message says what to type
         self.ask(**{SELECTS[event.select.id]: event.value})
 
     @on(Input.Submitted)
