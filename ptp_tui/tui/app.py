@@ -16,6 +16,7 @@ from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.lazy import Lazy
 from textual.message import Message
 from textual.reactive import reactive
 from textual.widgets import DataTable, Header, TabbedContent, TabPane
@@ -118,7 +119,6 @@ class PtpApp(App[None]):
         self.verifying: Run | None = None  # the run a worker verifies now
         self.comparing: Run | None = None  # the run a worker compares now
         self.stale = False  # a sync of the views is scheduled
-        self.views: list[View] = []  # every widget drawn from the state
 
     @property
     def run_now(self) -> Run:
@@ -133,20 +133,20 @@ class PtpApp(App[None]):
                     with Vertical(id="browse-tables"):
                         yield RunsTable()
                         yield SegmentsTable()
-                    yield JointsTable(id="browse-joints", classes="wide-only")
-                yield TrajectoryPlot(id="browse-plot", classes="wide-only")
+                    yield Lazy(JointsTable(id="browse-joints", classes="wide-only"))
+                yield Lazy(TrajectoryPlot(id="browse-plot", classes="wide-only"))
+            # what the first screen does not show is mounted just after it
             with TabPane("2 Joints", id="joints-view"):
-                yield JointsTable(id="joints")
+                yield Lazy(JointsTable(id="joints"))
             with TabPane("3 Plot", id="plot-view"):
-                yield TrajectoryPlot(id="plot")
+                yield Lazy(TrajectoryPlot(id="plot"))
             with TabPane("4 Compare", id="compare-view"):
-                yield CompareTable()
+                yield Lazy(CompareTable())
             with TabPane("5 What-if", id="whatif-view"):
-                yield WhatIfPanel()
+                yield Lazy(WhatIfPanel())
         yield KeyFooter()
 
     def on_mount(self) -> None:
-        self.views = [w for w in self.query("*") if isinstance(w, View)]
         self.readable(self.run_now, tell=True)
         self.sync_views()
         for note in self.session.notes:
@@ -187,8 +187,9 @@ class PtpApp(App[None]):
         compared = self.compared[1] if self.compared and self.compared[0] is run else None
         chosen = Chosen(run, self.segment, self.quantity, self.joint, self.zoom, run.is_checked, compared,
                         tuple(self.doing.values()))
-        for view in self.views:
-            view.sync(chosen)
+        for view in self.screen_stack[0].walk_children():  # the lazy views appear after the first screen
+            if isinstance(view, View):
+                view.sync(chosen)
         if not run.is_checked and self.verifying is not run:
             self.verifying = run
             self.verify_run(run)
@@ -212,6 +213,7 @@ class PtpApp(App[None]):
         self.doing = {g: d for g, d in busy.items() if d}
 
     # -- workers: planning and verification in child processes, never blocking a key ------
+    # (each names itself: Textual's default description is the repr of its arguments, whole trajectories)
 
     def start_pending(self) -> None:
         """Plan the first of the methods left for later, unless that is under way."""
@@ -220,7 +222,7 @@ class PtpApp(App[None]):
             self.set_busy("pending", f"planning {plan.args[3]}…")
             self.plan_pending(plan)
 
-    @work(group="pending")
+    @work(group="pending", description="plan a pending method")
     async def plan_pending(self, plan: Callable[[], Run]) -> None:
         """Plan one pending method in a child process."""
         try:
@@ -238,7 +240,7 @@ class PtpApp(App[None]):
             self.query_one(RunsTable).sync(self.session.runs, self.current)
         self.start_pending()
 
-    @work(exclusive=True, group="verify")
+    @work(exclusive=True, group="verify", description="verify the chosen run")
     async def verify_run(self, run: Run) -> None:
         """Verify `run` in a child process (seconds on a long motion); verifying another run cancels it."""
         try:
@@ -253,7 +255,7 @@ class PtpApp(App[None]):
         if message.run is self.run_now:
             self.changed()
 
-    @work(exclusive=True, group="replan")
+    @work(exclusive=True, group="replan", description="re-plan with what-if changes")
     async def replan_run(self, index: int, run: Run, changes: dict) -> None:
         """Re-plan run `index` with the what-if `changes` in a child process; a newer request cancels this one."""
         self.set_busy("replan", "re-planning…")
@@ -274,7 +276,7 @@ class PtpApp(App[None]):
             self.session.runs[message.index] = self.session.adopt(message.run, message.new)
             self.changed()
 
-    @work(exclusive=True, group="compare")
+    @work(exclusive=True, group="compare", description="plan the other methods")
     async def compare(self, index: int, run: Run) -> None:
         """Plan the other methods of run `index` for the comparison view, in a child process."""
         self.set_busy("compare", "comparing methods…")
@@ -314,6 +316,9 @@ class PtpApp(App[None]):
             self.query_one(SegmentsTable).focus()
         elif event.data_table.id == "segments":
             self.action_view("joints-view")
+
+    def on_view_mounted(self) -> None:
+        self.changed()  # draws the view just mounted
 
     def on_tabbed_content_tab_activated(self) -> None:
         self.changed()  # the view shown syncs

@@ -7,17 +7,19 @@ with as many points as the canvas can show (plotext's cost grows with them).
 
 from __future__ import annotations
 
-from typing import Hashable
+from typing import TYPE_CHECKING, Hashable
 
 import numpy as np
 from rich.text import Text
-from textual.app import ComposeResult, RenderResult
+from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import Static
-from textual_plotext import PlotextPlot
 
 from ptp_tui.tui.session import Run
 from ptp_tui.tui.view import Chosen, View
+
+if TYPE_CHECKING:
+    from ptp_tui.tui.canvas import Curves
 
 QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 UNITS = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "jerk": "rad/s³", "torque": "N m"}
@@ -100,27 +102,6 @@ def legend(names: tuple[str, ...], joints: list[int]) -> Text:
     return Text.assemble(*parts, no_wrap=True, overflow="ellipsis")
 
 
-class Curves(PlotextPlot):
-    """The plotext canvas of a `TrajectoryPlot`: its figure is built once per drawing and size, not again on
-    every repaint of the screen."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.figure = 0  # counts the drawings
-        self.built: tuple[Hashable, RenderResult] | None = None
-
-    def changed(self) -> None:
-        """The figure was drawn anew: build it at the next repaint."""
-        self.figure += 1
-        self.refresh()
-
-    def render(self) -> RenderResult:
-        key = (self.figure, self.size, self.app.theme)
-        if self.built is None or self.built[0] != key:
-            self.built = (key, super().render())
-        return self.built[1]
-
-
 class TrajectoryPlot(View, Vertical):
     """One quantity against time; the chosen segment between two vertical lines (or zoomed to); limits as
     dotted lines; the legend above the canvas."""
@@ -128,19 +109,25 @@ class TrajectoryPlot(View, Vertical):
     can_focus = True
 
     def compose(self) -> ComposeResult:
+        from ptp_tui.tui.canvas import Curves
+
         yield Static(classes="legend")
         yield Curves()
 
+    @property
+    def canvas(self) -> Curves:
+        return self.query_one("Curves")
+
     def key(self, chosen: Chosen) -> Hashable:
         c = chosen
-        return c.run, c.segment, c.quantity, c.joint, c.zoom, self.query_one(Curves).size
+        return c.run, c.segment, c.quantity, c.joint, c.zoom, self.canvas.size
 
     def draw(self, chosen: Chosen) -> None:
         """Plot the chosen quantity and joint (None: every joint) along the whole run, highlighting (or zoomed
         to) the chosen segment, with two points per column of the canvas (its braille resolution)."""
         run, segment, quantity, joint, zoom = chosen.run, chosen.segment, chosen.quantity, chosen.joint, chosen.zoom
         traj = run.trajectory
-        canvas = self.query_one(Curves)
+        canvas = self.canvas
         samples = 2 * max(canvas.size.width, 20)
         plt = canvas.plt
         plt.clear_figure()

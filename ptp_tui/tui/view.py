@@ -4,7 +4,9 @@ draws has changed, so a key costs what it changes and a hidden view costs nothin
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Hashable
+from typing import TYPE_CHECKING, Callable, Hashable
+
+from textual.message import Message
 
 from ptp_tui.tui.session import Run
 
@@ -27,12 +29,20 @@ class Chosen:
     doing: tuple[str, ...] = ()  # what the workers are computing
 
 
+class ViewMounted(Message):
+    """A view was mounted (the lazy ones after the first screen): it waits for a sync to be drawn."""
+
+
 class View:
     """A widget drawn from `Chosen`: `sync` calls `draw` when it is shown and its `key` has changed. A mixin,
     first among the bases (`class JointsTable(View, Table)`): Textual takes styles from the widget base."""
 
     drawn: Hashable = None  # the key of what is drawn now
     ancestors_with_self: list[DOMNode]  # the widget's, up to the app
+    post_message: Callable[[Message], bool]
+
+    def on_mount(self) -> None:  # Textual calls this besides the widget's own handlers
+        self.post_message(ViewMounted())
 
     def key(self, chosen: Chosen) -> Hashable:
         """What of `chosen` this view shows (with anything else it depends on, such as its size)."""
