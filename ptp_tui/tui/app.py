@@ -178,6 +178,8 @@ class PtpApp(App[None]):
         """Bring every view in line with the state (those hidden or already showing it do nothing), and start
         the workers the chosen run still needs."""
         self.stale = False
+        if not self.screen_stack or not self.screen_stack[0].query(RunsTable):
+            return  # the app is closing
         self.query_one(RunsTable).sync(self.session.runs, self.current)
         run = self.run_now
         if not self.readable(run):  # the views keep the last readable run

@@ -1,7 +1,8 @@
 """The TUI at real size: seconds to the first screen and milliseconds per key (issue 12's goals: under 2 s, 100 ms).
 
 First screen: the whole `ptp tui` process in an 80x24 pseudo-terminal, from its start to the first
-output holding the chosen segment's line and the footer, on
+output holding the chosen segment's line and the footer (wall seconds, and the CPU seconds of the UI
+process, steadier on a shared machine; runs of the two trees alternate), on
   - a 500-waypoint UR5e file (`--accel coupled`, every method), against the same command of the
     previous code (`git archive REF`, default main, run from a temporary copy) and against the plain
     `ptp plan` of the same file (the peer: planning and printing, no screen);
@@ -98,9 +99,10 @@ def previous_code(ref: str, into: Path) -> Path:
     return into
 
 
-def first_screen(args: list[str], code: Path) -> float | None:
-    """Seconds from starting `python -m ptp_tui ARGS` (its package from `code`) in a pseudo-terminal to its
-    first screen; None if it takes more than TIMEOUT. Then `q` (or a kill) ends it."""
+def first_screen(args: list[str], code: Path) -> tuple[float | None, float]:
+    """Wall seconds from starting `python -m ptp_tui ARGS` (its package from `code`) in a pseudo-terminal to its
+    first screen (None if it takes more than TIMEOUT), and the CPU seconds the UI process spent until then (on a
+    shared machine the steadier figure). Then a kill of its process group ends it and its planning children."""
     start = time.perf_counter()
     pid, fd = pty.fork()
     if pid == 0:
@@ -116,10 +118,10 @@ def first_screen(args: list[str], code: Path) -> float | None:
             except OSError:
                 break
             seen = time.perf_counter() - start if all(m in output for m in MARKERS) else None
-    os.kill(pid, 9)
-    os.waitpid(pid, 0)
+    os.killpg(pid, 9)  # pty.fork made the UI a session leader: its forked workers share its group
+    usage = os.wait4(pid, 0)[2]
     os.close(fd)
-    return seen
+    return seen, usage.ru_utime + usage.ru_stime
 
 
 def plain_plan(path: Path) -> float:
@@ -178,13 +180,15 @@ def main() -> None:
             "batch folder, 10,000 inputs (20,000 runs)": ["tui", str(batch)],
         }
         for label, argv in cases.items():
-            now = median([first_screen(argv, ROOT) for _ in range(args.runs)])
-            was = median([first_screen(argv, before) for _ in range(args.runs)])
-            rows.append({"what": f"first screen: {label}", "unit": "s", "this": now, args.ref: was,
-                         "ratio": now / was if now and was else None})
+            runs = [(first_screen(argv, ROOT), first_screen(argv, before)) for _ in range(args.runs)]  # alternating
+            for i, clock in enumerate(("wall", "CPU of the UI process")):
+                now, was = (median([r[k][i] for r in runs]) for k in (0, 1))
+                rows.append({"what": f"first screen, {clock}: {label}", "unit": "s", "this": now, args.ref: was,
+                             "ratio": now / was if now and was else None})
     plan = statistics.median(plain_plan(waypoints) for _ in range(args.runs))
     rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
                  "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
+    shown = len(rows) - 1  # the first-screen rows
     keys = key_times(waypoints)
     for i, clock in enumerate(("wall", "CPU")):
         every = [t[i] for ts in keys.values() for t in ts]
@@ -195,7 +199,7 @@ def main() -> None:
     columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
     slowest = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
     extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest_wall_cpu": slowest,
-             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:2]) and rows[-3]["this"] < 100}
+             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:shown:2]) and rows[-3]["this"] < 100}
     report("tui", "TUI: first screen (s) and keys, against the previous code in the same run", rows, columns,
            extra, args.json)
     print("slowest ms per key (wall, CPU):", slowest)
