@@ -319,14 +319,11 @@ class PtpApp(App[None]):
         elif event.data_table.id == "segments":
             self.action_view("joints-view")
 
-    def on_view_mounted(self) -> None:
-        self.changed()  # draws the view just mounted
+    def on_view_stale(self) -> None:
+        self.changed()  # draws the view just mounted or resized (from 140x40 Browse shows the joints and plot)
 
     def on_tabbed_content_tab_activated(self) -> None:
         self.changed()  # the view shown syncs
-
-    def on_resize(self) -> None:
-        self.call_after_refresh(self.changed)  # from 140x40 Browse shows the joints and the plot too
 
     def on_what_if_panel_request(self, request: WhatIfPanel.Request) -> None:
         if self.run_now.robot is None:

@@ -118,6 +118,10 @@ class TrajectoryPlot(View, Vertical):
     def canvas(self) -> Curves:
         return self.query_one("Curves")
 
+    def sync(self, chosen: Chosen) -> None:
+        if self.canvas.size.area:  # laid out: its width sets the points drawn (a resize syncs again)
+            super().sync(chosen)
+
     def key(self, chosen: Chosen) -> Hashable:
         c = chosen
         return c.run, c.segment, c.quantity, c.joint, c.zoom, self.canvas.size

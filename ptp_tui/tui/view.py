@@ -29,8 +29,8 @@ class Chosen:
     doing: tuple[str, ...] = ()  # what the workers are computing
 
 
-class ViewMounted(Message):
-    """A view was mounted (the lazy ones after the first screen): it waits for a sync to be drawn."""
+class ViewStale(Message):
+    """A view was mounted (the lazy ones after the first screen) or resized: it waits for a sync to be drawn."""
 
 
 class View:
@@ -41,8 +41,11 @@ class View:
     ancestors_with_self: list[DOMNode]  # the widget's, up to the app
     post_message: Callable[[Message], bool]
 
-    def on_mount(self) -> None:  # Textual calls this besides the widget's own handlers
-        self.post_message(ViewMounted())
+    def on_mount(self) -> None:  # Textual calls these besides the widget's own handlers
+        self.post_message(ViewStale())
+
+    def on_resize(self) -> None:
+        self.post_message(ViewStale())
 
     def key(self, chosen: Chosen) -> Hashable:
         """What of `chosen` this view shows (with anything else it depends on, such as its size)."""
