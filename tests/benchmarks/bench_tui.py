@@ -8,8 +8,9 @@ process, steadier on a shared machine; runs of the two trees alternate), on
     `ptp plan` of the same file (the peer: planning and printing, no screen);
   - a batch folder of 10,000 inputs (both methods, 20,000 runs; written once into a cache folder with
     the batch layout: one segments part per input and runs.parquet), against the previous code too.
-Keys: in one process, through Textual's Pilot on the 500-waypoint file, the time from a key press to
-the screen being idle again, for each key of the main screen (workers run beside it, not counted).
+Keys: in one process for each tree, through Textual's Pilot on the 500-waypoint file, the time from a
+key press to the screen being idle again, for each key of the main screen (workers run beside it, not
+counted).
 
     python tests/benchmarks/bench_tui.py [--ref main] [--runs 3] [--json PATH]
 """
@@ -19,6 +20,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import fcntl
+import json
 import os
 import pty
 import select
@@ -160,6 +162,14 @@ def key_times(path: Path) -> dict[str, list[tuple[float, float]]]:
     return times
 
 
+def keys_in(code: Path, path: Path) -> dict[str, list[tuple[float, float]]]:
+    """`key_times(path)` measured in a fresh process whose ptp_tui is the package in `code`."""
+    env = {**os.environ, "PYTHONPATH": str(code)}
+    done = subprocess.run([sys.executable, __file__, "--keys", str(path)], cwd=code, env=env, capture_output=True,
+                          text=True, check=True)
+    return json.loads(done.stdout.splitlines()[-1])
+
+
 def median(values: list[float | None]) -> float | None:
     done = [v for v in values if v is not None]
     return statistics.median(done) if len(done) == len(values) else None
@@ -170,7 +180,11 @@ def main() -> None:
     parser.add_argument("--ref", default="main", help="git ref of the previous code to compare with")
     parser.add_argument("--runs", type=int, default=3, help="runs of each first-screen measurement")
     parser.add_argument("--json", help="write the table here (default: results/tui.json)")
+    parser.add_argument("--keys", help=argparse.SUPPRESS)  # in a child: print key_times(KEYS) as JSON
     args = parser.parse_args()
+    if args.keys:
+        print(json.dumps(key_times(Path(args.keys))))
+        return
     waypoints, batch = ur5e_file(500), batch_folder(10_000)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -189,13 +203,14 @@ def main() -> None:
     rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
                  "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
     shown = len(rows) - 1  # the first-screen rows
-    keys = key_times(waypoints)
+    with tempfile.TemporaryDirectory() as tmp:
+        keys, was = keys_in(ROOT, waypoints), keys_in(previous_code(args.ref, Path(tmp)), waypoints)
     for i, clock in enumerate(("wall", "CPU")):
-        every = [t[i] for ts in keys.values() for t in ts]
-        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: median of {len(every)}",
-                     "unit": "ms", "this": statistics.median(every)})
-        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: slowest", "unit": "ms",
-                     "this": max(every)})
+        every, before = ([t[i] for ts in k.values() for t in ts] for k in (keys, was))
+        for what, pick in (("median", statistics.median), ("slowest", max)):
+            now, then = pick(every), pick(before)
+            rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: {what} of {len(every)}",
+                         "unit": "ms", "this": now, args.ref: then, "ratio": now / then})
     columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
     slowest = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
     extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest_wall_cpu": slowest,
