@@ -1,14 +1,16 @@
 """The TUI at real size: seconds to the first screen and milliseconds per key (issue 12's goals: under 2 s, 100 ms).
 
 First screen: the whole `ptp tui` process in an 80x24 pseudo-terminal, from its start to the first
-output holding the chosen segment's line and the footer, on
+output holding the chosen segment's line and the footer (wall seconds, and the CPU seconds of the UI
+process, steadier on a shared machine; runs of the two trees alternate), on
   - a 500-waypoint UR5e file (`--accel coupled`, every method), against the same command of the
     previous code (`git archive REF`, default main, run from a temporary copy) and against the plain
     `ptp plan` of the same file (the peer: planning and printing, no screen);
   - a batch folder of 10,000 inputs (both methods, 20,000 runs; written once into a cache folder with
     the batch layout: one segments part per input and runs.parquet), against the previous code too.
-Keys: in one process, through Textual's Pilot on the 500-waypoint file, the time from a key press to
-the screen being idle again, for each key of the main screen (workers run beside it, not counted).
+Keys: in one process for each tree, through Textual's Pilot on the 500-waypoint file, the time from a
+key press to the screen being idle again, for each key of the main screen (workers run beside it, not
+counted).
 
     python tests/benchmarks/bench_tui.py [--ref main] [--runs 3] [--json PATH]
 """
@@ -96,9 +98,10 @@ def previous_code(ref: str, into: Path) -> Path:
     return into
 
 
-def first_screen(args: list[str], code: Path) -> float | None:
-    """Seconds from starting `python -m ptp_tui ARGS` (its package from `code`) in a pseudo-terminal to its
-    first screen; None if it takes more than TIMEOUT. Then `q` (or a kill) ends it."""
+def first_screen(args: list[str], code: Path) -> tuple[float | None, float]:
+    """Wall seconds from starting `python -m ptp_tui ARGS` (its package from `code`) in a pseudo-terminal to its
+    first screen (None if it takes more than TIMEOUT), and the CPU seconds the UI process spent until then (on a
+    shared machine the steadier figure). Then a kill of its process group ends it and its planning children."""
     start = time.perf_counter()
     pid, fd = pty.fork()
     if pid == 0:
@@ -114,10 +117,10 @@ def first_screen(args: list[str], code: Path) -> float | None:
             except OSError:
                 break
             seen = time.perf_counter() - start if all(m in output for m in MARKERS) else None
-    os.kill(pid, 9)
-    os.waitpid(pid, 0)
+    os.killpg(pid, 9)  # pty.fork made the UI a session leader: its forked workers share its group
+    usage = os.wait4(pid, 0)[2]
     os.close(fd)
-    return seen
+    return seen, usage.ru_utime + usage.ru_stime
 
 
 def plain_plan(path: Path) -> float:
@@ -156,6 +159,14 @@ def key_times(path: Path) -> dict[str, list[tuple[float, float]]]:
     return times
 
 
+def keys_in(code: Path, path: Path) -> dict[str, list[tuple[float, float]]]:
+    """`key_times(path)` measured in a fresh process whose ptp_tui is the package in `code`."""
+    env = {**os.environ, "PYTHONPATH": str(code)}
+    done = subprocess.run([sys.executable, __file__, "--keys", str(path)], cwd=code, env=env, capture_output=True,
+                          text=True, check=True)
+    return json.loads(done.stdout.splitlines()[-1])
+
+
 def median(values: list[float | None]) -> float | None:
     done = [v for v in values if v is not None]
     return statistics.median(done) if len(done) == len(values) else None
@@ -166,7 +177,11 @@ def main() -> None:
     parser.add_argument("--ref", default="main", help="git ref of the previous code to compare with")
     parser.add_argument("--runs", type=int, default=3, help="runs of each first-screen measurement")
     parser.add_argument("--json", help="write the table here (default: results/tui.json)")
+    parser.add_argument("--keys", help=argparse.SUPPRESS)  # in a child: print key_times(KEYS) as JSON
     args = parser.parse_args()
+    if args.keys:
+        print(json.dumps(key_times(Path(args.keys))))
+        return
     waypoints, batch = ur5e_file(500), batch_folder(10_000)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -176,24 +191,27 @@ def main() -> None:
             "batch folder, 10,000 inputs (20,000 runs)": ["tui", str(batch)],
         }
         for label, argv in cases.items():
-            now = median([first_screen(argv, ROOT) for _ in range(args.runs)])
-            was = median([first_screen(argv, before) for _ in range(args.runs)])
-            rows.append({"what": f"first screen: {label}", "unit": "s", "this": now, args.ref: was,
-                         "ratio": now / was if now and was else None})
+            runs = [(first_screen(argv, ROOT), first_screen(argv, before)) for _ in range(args.runs)]  # alternating
+            for i, clock in enumerate(("wall", "CPU of the UI process")):
+                now, was = (median([r[k][i] for r in runs]) for k in (0, 1))
+                rows.append({"what": f"first screen, {clock}: {label}", "unit": "s", "this": now, args.ref: was,
+                             "ratio": now / was if now and was else None})
     plan = statistics.median(plain_plan(waypoints) for _ in range(args.runs))
     rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
                  "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
-    keys = key_times(waypoints)
+    shown = len(rows) - 1  # the first-screen rows
+    with tempfile.TemporaryDirectory() as tmp:
+        keys, was = keys_in(ROOT, waypoints), keys_in(previous_code(args.ref, Path(tmp)), waypoints)
     for i, clock in enumerate(("wall", "CPU")):
-        every = [t[i] for ts in keys.values() for t in ts]
-        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: median of {len(every)}",
-                     "unit": "ms", "this": statistics.median(every)})
-        rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: slowest", "unit": "ms",
-                     "this": max(every)})
+        every, before = ([t[i] for ts in k.values() for t in ts] for k in (keys, was))
+        for what, pick in (("median", statistics.median), ("slowest", max)):
+            now, then = pick(every), pick(before)
+            rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: {what} of {len(every)}",
+                         "unit": "ms", "this": now, args.ref: then, "ratio": now / then})
     columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
     slowest = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
     extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest_wall_cpu": slowest,
-             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:2]) and rows[-3]["this"] < 100}
+             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:shown:2]) and rows[-3]["this"] < 100}
     report("tui", "TUI: first screen (s) and keys, against the previous code in the same run", rows, columns,
            extra, args.json)
     print("slowest ms per key (wall, CPU):", slowest)
