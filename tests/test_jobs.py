@@ -331,3 +331,27 @@ def test_runs_rows_survive_the_metadata_round_trip(tmp_path):
     (source, stored), = json.loads(meta["ptp_runs"]).items()
     assert source == "inputs/wp_00.csv" and [r["method"] for r in stored] == ["proposed", "reference"]
     assert json.loads(meta["ptp_content_hashes"]) == {source: stored[0]["content_hash"]}
+
+
+def test_an_interrupted_run_leaves_no_temporary_file_and_keeps_the_rest(tmp_path, monkeypatch):
+    """Ctrl-C while a cluster worker was killed mid-write: its temporary file goes with the run, the whole
+    files of the earlier run stay."""
+    write_inputs(tmp_path / "inputs", 3)
+    job = read_job(job_file(tmp_path))
+    run(job)
+    out = tmp_path / "out"
+    before = whole_files(out)
+
+    def killed_mid_write(*args):
+        (out / ".segments-00.parquet.4242.tmp").write_bytes(b"PAR1 half a table")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("ptp_tui.batch.local.run_executor", killed_mid_write)
+    with pytest.raises(KeyboardInterrupt):
+        run(job, force=True)
+    assert whole_files(out) == before and not list(out.glob(".*.tmp"))
+
+
+def whole_files(folder: Path) -> dict[str, bytes]:
+    """The folder's files but its lock (which records the pid of the run holding it), with their bytes."""
+    return {p.name: p.read_bytes() for p in folder.iterdir() if p.name != ".lock"}

@@ -60,22 +60,30 @@ def run_batch(
     start = time.perf_counter()
     with locked(output), stop_on_signals():
         remove_temporaries(output)
-        if executor == "dask":
-            from ptp_tui.batch.dask_executor import run_dask
-
-            outcomes, complete = run_dask(batch, scheduler, workers, force, fail_fast, report)
-        elif workers > 1:
-            outcomes, complete = run_parallel(batch, workers, force, fail_fast, report)
-        else:
-            outcomes, complete = run_serial(batch, force, fail_fast, report)
-        order = {item.source: i for i, item in enumerate(batch.inputs)}
-        outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
-        others = stray_sources(batch)
-        pruned = remove_sources(batch, others, log) if prune and complete else ()
-        write_runs(batch, outcomes)
-        remove_temporaries(output)  # of a worker that died mid-write (its input ran again elsewhere)
+        try:
+            outcomes, complete = run_executor(batch, executor, scheduler, workers, force, fail_fast, report)
+            order = {item.source: i for i, item in enumerate(batch.inputs)}
+            outcomes = tuple(sorted(outcomes, key=lambda o: order[o.source]))
+            others = stray_sources(batch)
+            pruned = remove_sources(batch, others, log) if prune and complete else ()
+            write_runs(batch, outcomes)
+        finally:  # also on Ctrl-C: a cluster's worker killed mid-write (its input ran again elsewhere, or not yet)
+            remove_temporaries(output)
     strays = tuple(s for sources in others.values() for s in sources if s not in pruned)
     return Result(batch, outcomes, complete, time.perf_counter() - start, workers, pruned, strays)
+
+
+def run_executor(
+    batch: Batch, executor: str, scheduler: str | None, workers: int, force: bool, fail_fast: bool, report: Callable
+) -> tuple[list[Outcome], bool]:
+    """The outcomes of the inputs not skipped, from the executor asked for, and whether every input was run."""
+    if executor == "dask":
+        from ptp_tui.batch.dask_executor import run_dask
+
+        return run_dask(batch, scheduler, workers, force, fail_fast, report)
+    if workers > 1:
+        return run_parallel(batch, workers, force, fail_fast, report)
+    return run_serial(batch, force, fail_fast, report)
 
 
 def run_serial(batch: Batch, force: bool, fail_fast: bool, report: Callable) -> tuple[list[Outcome], bool]:
