@@ -3,7 +3,7 @@
 pinocchio's RNEA costs about a microsecond a sample from Python, most of a verified batch.
 This is the same recursion (pinocchio's local-frame RNEA: placement, joint motion about or
 along its axis, inertia, gravity, armature) for chains of one-axis revolute and prismatic
-joints, compiled by numba for a loop over all samples; `tests/test_rnea.py` holds it to
+joints, compiled by numba for a loop over all samples; `tests/unit/test_rnea.py` holds it to
 `pinocchio.rnea`. Its constants come from the pinocchio model once per call.
 """
 

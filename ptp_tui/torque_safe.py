@@ -296,7 +296,7 @@ def within_rated(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) ->
 
     Quickly first (`quick_torque_use`); verification's samples are then looked at only in the
     segments that come within 1 - `CLEAR` of rated torque there: between the quick samples torque
-    rose at most 0.11 % of rated on a 500-waypoint UR5e plan (`tests/test_continuous_speed.py`).
+    rose at most 0.11 % of rated on a 500-waypoint UR5e plan (`tests/unit/test_continuous_speed.py`).
     """
     quick = quick_torque_use(robot, traj, rated)
     close = np.flatnonzero(quick > CLEAR)

@@ -18,7 +18,7 @@ from ptp_tui.results import RUNS_SCHEMA, SAMPLE_SCHEMA, samples_frame, trajector
 from ptp_tui.robot import load_robot
 from ptp_tui.waypoints import read_waypoints
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 JOBS = ROOT / "jobs"
 HEADER = "J1,J2,J3,J4,J5,J6"
 

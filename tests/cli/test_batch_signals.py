@@ -12,7 +12,7 @@ from pathlib import Path
 import polars as pl
 import pytest
 
-from cron import CRON_ENV, cron, cron_args, held_sources, write_inputs
+from helpers import CRON_ENV, cron, cron_args, held_sources, write_inputs
 
 FAST = ("-r", "paper6", "-c", "C", "--no-verify", "--workers", "2")
 

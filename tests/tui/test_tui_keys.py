@@ -14,7 +14,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
-from pilot import settle
+from helpers import settle
 from ptp_tui.cli import app as cli
 from ptp_tui.tui.plot import COLORS, clip, curves, legend, segment_window
 from ptp_tui.tui.screens import complete_path

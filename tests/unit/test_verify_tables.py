@@ -10,10 +10,10 @@ from pathlib import Path
 import polars as pl
 import pytest
 
-from cron import cron, one_error_line, write_inputs
+from helpers import cron, one_error_line, write_inputs
 from ptp_tui.dataset import HASH_KEY, source_paths
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 TABLE6 = ROOT / "jobs" / "table6.csv"
 
 

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from conftest import ROOT
 from ptp_tui.api import plan_robot
 from ptp_tui.continuous import Zone, plan_continuous
 from ptp_tui.limits import segment_limits
@@ -18,7 +19,7 @@ from ptp_tui.robot import load_robot
 from ptp_tui.torque_safe import torque_safe
 from ptp_tui.verify import verify
 
-ARM7 = Path(__file__).resolve().parent / "data" / "robots" / "arm7"
+ARM7 = ROOT / "tests" / "data" / "robots" / "arm7"
 ROBOTS = {name: load_robot(name) for name in ("paper6", "ur5e")} | {"arm7": load_robot(ARM7)}
 EXAMPLES = settings.default.max_examples
 

@@ -10,7 +10,7 @@ import pytest
 
 from ptp_tui.errors import PtpError
 from ptp_tui.robot import load_robot
-from robotdata import BUNDLED, ROBOTS, ROOT, TABLE6, variant
+from helpers import BUNDLED, ROBOTS, ROOT, TABLE6, variant
 
 
 @pytest.mark.parametrize("name", BUNDLED)

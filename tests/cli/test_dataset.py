@@ -11,7 +11,7 @@ import polars as pl
 from typer.testing import CliRunner
 
 from conftest import TABLE6
-from cron import cron, write_inputs
+from helpers import cron, write_inputs
 from ptp_tui.cli import app
 from ptp_tui.dataset import HASH_KEY, companion, part_name, plan_paths, segment_files, source_paths
 from ptp_tui.tui.loader import read_results

@@ -24,7 +24,7 @@ from ptp_tui.limits import (
     velocity_limits,
 )
 from ptp_tui.robot import load_robot
-from robotdata import BUNDLED, ROBOTS, variant
+from helpers import BUNDLED, ROBOTS, variant
 
 G = 9.81
 RPM = 2 * math.pi / 60

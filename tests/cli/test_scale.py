@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import ROOT
-from terminal import on_a_pty
+from helpers import on_a_pty
 from ptp_tui.api import plan_robot, segment_summary, trajectory_summary
 from ptp_tui.cli import app
 from ptp_tui.errors import PtpError

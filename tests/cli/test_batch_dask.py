@@ -11,8 +11,8 @@ from pathlib import Path
 import polars as pl
 import pytest
 
-from cron import CRON_ENV, cron, cron_args, digests, held_sources, write_inputs
-from terminal import on_a_pty
+from helpers import CRON_ENV, cron, cron_args, digests, held_sources, write_inputs
+from helpers import on_a_pty
 from ptp_tui.batch.job import direct_job, prepare
 from ptp_tui.batch.local import run_batch
 from test_batch_signals import group, start, wait_gone

@@ -9,7 +9,8 @@ import os
 import polars as pl
 import pytest
 
-from cron import cron, digests, one_error_line, write_inputs
+from conftest import ROOT
+from helpers import cron, digests, one_error_line, write_inputs
 from ptp_tui.dataset import part_name, source_paths
 from ptp_tui.errors import WriteError
 from ptp_tui.batch.job import direct_job, prepare
@@ -123,7 +124,7 @@ def test_a_write_error_from_the_library_stops_the_batch_in_process(tmp_path, mon
 
 
 def test_plan_refuses_an_input_that_is_one_of_its_outputs(tmp_path):
-    cron("plan", os.path.join(os.path.dirname(__file__), "..", "jobs", "table6.csv"), "-r", "paper6", "-o", "out", cwd=tmp_path)
+    cron("plan", ROOT / "jobs" / "table6.csv", "-r", "paper6", "-o", "out", cwd=tmp_path)
     before = digests(tmp_path / "out")
     one_error_line(cron("plan", "out/samples.parquet", "-r", "paper6", "-o", "out", cwd=tmp_path), 2,
                    "out/samples.parquet: is an output of --out out; an input is never overwritten")

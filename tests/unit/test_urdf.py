@@ -9,7 +9,7 @@ import pytest
 from ptp_tui.errors import PtpError
 from ptp_tui import dynamics
 from ptp_tui.robot import load_robot
-from robotdata import ROBOTS, variant
+from helpers import ROBOTS, variant
 
 G = 9.81
 PAYLOAD = '[[joints]]\nname = "shoulder"'  # the sheet text a payload table goes before

@@ -13,7 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
-from pilot import settle
+from helpers import settle
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app as cli
 from ptp_tui.errors import PtpError

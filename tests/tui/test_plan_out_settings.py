@@ -8,7 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT
-from pilot import settle
+from helpers import settle
 from ptp_tui.cli import app as cli
 from ptp_tui.tui.app import PtpApp
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from robotdata import ROOT
+from helpers import ROOT
 
 
 def run(*command: object, cwd: Path | None = None) -> subprocess.CompletedProcess:

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from ptp_tui import dynamics, rnea
 from ptp_tui.planner import State
 from ptp_tui.robot import load_robot
-from robotdata import BUNDLED
+from helpers import BUNDLED
 from urdfgen import arm7_urdf
 
 KINDS = ("RX", "RY", "RZ", "PX", "PY", "PZ", "revolute", "prismatic")  # "revolute": about a random axis

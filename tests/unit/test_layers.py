@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "ptp_tui"
+PACKAGE = Path(__file__).resolve().parents[2] / "ptp_tui"
 
 # Lowest first; a module may import from its own layer and those below it, never from a higher one.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
@@ -74,7 +74,7 @@ def layer(module: str) -> int:
     for index, (_, members) in enumerate(LAYERS):
         if top in members:
             return index
-    raise AssertionError(f"ptp_tui/{module}: in no layer of tests/test_layers.py; add it where it belongs")
+    raise AssertionError(f"ptp_tui/{module}: in no layer of tests/unit/test_layers.py; add it where it belongs")
 
 
 def circles(graph: dict[str, set[str]]) -> list[frozenset[str]]:
@@ -131,7 +131,7 @@ def test_known_exceptions_still_exist() -> None:
     """An exception whose edge is gone is removed from the lists, so they stay a true account."""
     gone_edges = sorted(KNOWN_UPWARD - upward(GRAPH))
     gone_circles = [sorted(c) for c in KNOWN_CIRCLES - set(circles(GRAPH))]
-    assert not gone_edges and not gone_circles, f"fixed, remove from tests/test_layers.py: {gone_edges} {gone_circles}"
+    assert not gone_edges and not gone_circles, f"fixed, remove from tests/unit/test_layers.py: {gone_edges} {gone_circles}"
 
 
 @pytest.mark.parametrize(

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import ROOT
-from pilot import settle
+from helpers import settle
 from ptp_tui.api import plan_robot
 from ptp_tui.cli import app as cli
 from ptp_tui.results import trajectory_from_segments

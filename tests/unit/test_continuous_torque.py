@@ -23,7 +23,7 @@ from ptp_tui.limits import segment_limits
 from ptp_tui.robot import load_robot
 from ptp_tui.verify import check_times, verify
 
-ARM7 = Path(__file__).resolve().parent / "data" / "robots" / "arm7"
+ARM7 = ROOT / "tests" / "data" / "robots" / "arm7"
 PAYLOAD = """
 [payload]                        # 5 kg, 10 cm beyond the flange (a test load, made up)
 mass = 5.0

@@ -20,7 +20,7 @@ import polars as pl
 import pytest
 
 from conftest import ROOT
-from cron import held_sources
+from helpers import held_sources
 
 BAD = ROOT / "tests" / "data" / "bad"
 ROBOTS = ROOT / "robots"
@@ -313,7 +313,7 @@ VERY_LONG_MOTION = "more than 3e+07; plan it in shorter waypoint files, or skip 
     ],
 )
 def test_flags_the_command_line_parser_refuses(tmp_path, args, message):
-    """typer's own usage errors: exit 2 with one error line (tests/test_cli_conventions.py checks the line)."""
+    """typer's own usage errors: exit 2 with one error line (tests/cli/test_cli_conventions.py checks the line)."""
     out = tmp_path / "out"
     proc = ptp("plan", BAD / "good_paper6.csv", *args, "-o", out)
     assert proc.returncode == 2 and message in proc.stderr and "Traceback" not in proc.stderr

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from robotdata import ROBOTS as FIXTURES
+from helpers import ROBOTS as FIXTURES
 from typer.testing import CliRunner
 
 from conftest import TABLE6

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from robotdata import ROOT
+from helpers import ROOT
 from urdfgen import write_arm7
 
 CRON = {"PATH": "/usr/bin:/bin", "LANG": "C", "PYTHONPATH": str(ROOT)}

@@ -13,11 +13,11 @@ import polars as pl
 import pytest
 from typer.testing import CliRunner
 
-from cron import held_sources
-from terminal import on_a_pty
+from helpers import held_sources
+from helpers import on_a_pty
 from ptp_tui.cli import app
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 HEADER = "J1,J2,J3,J4,J5,J6"
 runner = CliRunner()
 

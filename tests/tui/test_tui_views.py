@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import TABLE6
-from pilot import settle
+from helpers import settle
 from ptp_tui.errors import PtpError
 from ptp_tui.options import PlanOptions, check_options
 from ptp_tui.tui.session import Session, plan_options
