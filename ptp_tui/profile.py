@@ -84,7 +84,9 @@ def plan_profiles(
 
     # No cruise: a_max is reached iff it can be (full_acc) and d >= 2 a^3 / j^2.
     reach_acc = full_acc & (dist >= 2.0 * a * tj_a**2)
-    tj_n = np.where(reach_acc, tj_a, np.cbrt(dist / (2.0 * j)))
+    ratio = dist / (2.0 * j)  # underflows to 0 for a subnormal distance (5e-324): then cbrt of each side
+    tj_small = np.where((ratio > 0.0) | (dist == 0.0), np.cbrt(ratio), np.cbrt(dist) / np.cbrt(2.0 * j))
+    tj_n = np.where(reach_acc, tj_a, tj_small)
     ta_n = np.where(reach_acc, 0.5 * (tj_n + np.sqrt(tj_n**2 + 4.0 * dist / a)), 2.0 * tj_n)
 
     tj = np.where(cruise, tj_v, tj_n)

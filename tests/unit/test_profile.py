@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import ruckig
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from ptp_tui.profile import Profiles, evaluate, plan_profiles
@@ -80,6 +80,7 @@ distance = st.one_of(st.floats(-100, 100), st.sampled_from([1e-12, -1e-12, 100.0
 
 
 @given(distance, limits, limits, limits)
+@example(5e-324, 1.0, 1.0, 1.0)  # the smallest subnormal distance: d / (2 j) underflows to 0
 def test_motion_respects_limits_and_ends_at_rest(d, v, a, j):
     p = plan_profiles([d], [v], [a], [j])
     t, rep = dense(p, 0)
