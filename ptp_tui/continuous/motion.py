@@ -155,7 +155,7 @@ def velocity_zeros(v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -
     taken in the form without cancellation (q = -(a + sign(a) root) / 2, roots 2 q / j and v / q), so a
     jerk of rounding noise (1e-15) beside a real acceleration gives the linear root, not one 0.01 s off.
     """
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # inf: a root far outside the phase
         disc = a * a - 2.0 * j * v
         root = np.sqrt(np.maximum(disc, 0.0))
         q = -0.5 * (a + np.where(a >= 0.0, root, -root))

@@ -112,6 +112,7 @@ def test_a_velocity_zero_inside_a_phase_is_looked_at(puma560):
     assert zeros.size and np.all(np.any(before * after < 0.0, axis=1))  # some joint's velocity changes sign at each
 
 
+@pytest.mark.filterwarnings("error")  # a warning of numpy's would reach a command's stderr
 @settings(max_examples=200)
 @given(st.floats(-5.0, 5.0), st.floats(-50.0, 50.0), st.sampled_from([0.0, 1e-15, -5e-15, 1e-9, 3.0, -400.0]),
        st.floats(0.01, 1.0))
