@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from ptp_tui.dataset import HASH_KEY, RUNS, batch_parts, companion, read_json_key, source_paths, wanted_tables
+from ptp_tui.dataset import DONE, HASH_KEY, RUNS, batch_parts, companion, read_json_key, source_paths, wanted_tables
 from ptp_tui.errors import PtpError
 from ptp_tui.results import SAMPLE_SCHEMA, VERIFY_SCHEMA, same_type
 
@@ -124,7 +124,7 @@ def check_runs(out_dir: Path) -> None:
     except (OSError, pl.exceptions.PolarsError) as exc:
         raise PtpError(f"{path}: cannot read as parquet: {exc}") from None
     check_columns(runs, {c: runs.schema.get(c) for c in ("source", "method", "status", "content_hash")}, path)
-    done = runs.filter(pl.col("status").is_in(["ok", "skipped"]))
+    done = runs.filter(pl.col("status").is_in(DONE))
     holding: dict[Path, dict[str, str] | None] = {}
     for row in done.iter_rows(named=True):
         paths = source_paths(out_dir, row["source"])

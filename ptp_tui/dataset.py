@@ -29,6 +29,7 @@ from pathlib import Path
 TABLES = ("samples", "verify", "segments")
 PATTERN = "segments*.parquet"
 RUNS = "runs.parquet"
+DONE = ("ok", "skipped")  # runs.parquet statuses whose results the parts hold (skipped: unchanged)
 LOCK = ".lock"
 HASH_KEY = "ptp_content_hashes"  # parquet metadata of a batch part: {source: content hash it was planned from}
 RUNS_KEY = "ptp_runs"  # parquet metadata of a segments part: {source: its runs rows}, as JSON

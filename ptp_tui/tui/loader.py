@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from ptp_tui import dataset
-from ptp_tui.dataset import PATTERN, RUNS, source_paths
+from ptp_tui.dataset import DONE, PATTERN, RUNS, source_paths
 from ptp_tui.errors import PtpError
 from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.planner import Trajectory
@@ -88,7 +88,7 @@ def read_results(folder: Path) -> tuple[list[Written], list[str]]:
 
 def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     """The successful runs a batch's runs.parquet lists whose segments part is there, unread, and how many
-    others it lists whose part is missing."""
+    others it lists whose part is missing; a run skipped as unchanged is a success of an earlier run."""
     import polars as pl
 
     from ptp_tui.results import RUN_COLUMNS
@@ -102,7 +102,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
         raise PtpError(f"{runs}: not a runs table (needs columns {', '.join(wanted)})")
     keys = [c for c in (*RUN_COLUMNS, *EXTRA_COLUMNS) if c in frame.columns]
     out, missing = [], 0
-    for row in frame.filter(pl.col("status") == "ok").iter_rows(named=True):
+    for row in frame.filter(pl.col("status").is_in(DONE)).iter_rows(named=True):
         file = source_paths(runs.parent, row["source"])["segments"]
         if file not in files:
             missing += 1

@@ -157,3 +157,22 @@ def test_a_batch_folder_missing_a_part_opens_the_rest_and_says_so(tmp_path):
     session = Session()
     runs = session.add_results(out)
     assert len(runs) == 1 and len(session.notes) == 1 and "segments part is missing" in session.notes[0]
+
+
+def test_a_resumed_batch_opens_its_skipped_runs_too_unread(tmp_path, monkeypatch):
+    """A rerun records its unchanged inputs as skipped: they are results all the same, listed from runs.parquet
+    like the rest, and no part file is read to open the folder."""
+    out = tmp_path / "out"
+    inputs = [str(ROOT / "jobs" / "generated" / f"ur5e_00{i}.csv") for i in (1, 2, 3)]
+    flags = ["-r", "ur5e", "-m", "proposed", "-m", "reference", "--rate", "0", "--no-verify", "--out", str(out)]
+    assert runner.invoke(cli, ["batch", *inputs[:2], *flags]).exit_code == 0
+    assert runner.invoke(cli, ["batch", *inputs, *flags]).exit_code == 0  # the first two: skipped
+    assert set(pl.read_parquet(out / "runs.parquet")["status"]) == {"ok", "skipped"}
+
+    def no_read(*args, **kwargs):
+        raise AssertionError("a part file was read to open the folder")
+
+    monkeypatch.setattr("ptp_tui.tui.loader.read_file", no_read)
+    runs = Session().add_results(out)
+    assert sorted((r.source.rsplit("/", 1)[-1], r.method) for r in runs) == [
+        (f"ur5e_00{i}.csv", m) for i in (1, 2, 3) for m in ("proposed", "reference")]
