@@ -16,6 +16,7 @@ _EXPORTS = {
     "plan_robot": "ptp_tui.api",
     "plan_checked": "ptp_tui.api",
     "CheckedPlan": "ptp_tui.api",
+    "PlanOptions": "ptp_tui.options",
     "SegmentLimits": "ptp_tui.planner",
     "trajectory_summary": "ptp_tui.api",
     "samples_frame": "ptp_tui.results",

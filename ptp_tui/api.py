@@ -8,10 +8,10 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from ptp_tui.continuous import ContinuousTrajectory, Zone
+from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import cannot_hold, configuration_limits
-from ptp_tui.options import PlanOptions
+from ptp_tui.options import PlanOptions, check_options
 from ptp_tui.pipeline import METHODS, plan_file, plan_robot  # noqa: F401  (METHODS, plan_robot: the API's names)
 from ptp_tui.pipeline import PlannedRun as CheckedPlan
 from ptp_tui.planner import Trajectory
@@ -24,25 +24,14 @@ from ptp_tui.summaries import (
 Row = TypeVar("Row", SegmentRow, ContinuousSegmentRow)
 
 
-def plan_checked(
-    robot: Robot,
-    positions: np.ndarray,
-    method: str = "proposed",
-    config: str | None = None,
-    accel: str = "paper",
-    blend: str = "through",
-    zone: Zone | None = None,
-    *,
-    torque_safe: bool = False,
-    verify: bool = True,
-    rate: float = 1000.0,
-) -> CheckedPlan:
-    """Plan, make torque-safe (if asked) and verify in one call, as `ptp plan [--torque-safe]` does (pipeline.py).
-
-    `rate` (Hz) is the sample grid of the torque and limit checks, on top of every phase boundary.
-    """
-    options = PlanOptions((method,), config, accel, blend, zone, rate, torque_safe, verify)
-    return plan_file(robot, positions, options).runs[0]
+def plan_checked(robot: Robot, positions: np.ndarray, options: PlanOptions = PlanOptions()) -> CheckedPlan:
+    """Plan with the one method of `options`, make it torque-safe (if asked) and verify it (unless told not to),
+    as `ptp plan [--torque-safe]` does (pipeline.plan_file); `options.rate` (Hz) is the sample grid of the torque
+    and limit checks, on top of every phase boundary. Options that `ptp plan` would refuse raise PtpError."""
+    checked = check_options(options, "plan_checked")
+    if len(checked.methods) != 1:
+        raise PtpError(f"plan_checked: plans one method, not {', '.join(checked.methods)}; pipeline.plan_file plans several")
+    return plan_file(robot, positions, checked).runs[0]
 
 
 def segment_summary(

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import ROOT, TABLE6
-from ptp_tui import CheckedPlan, SegmentLimits, plan_checked
+from ptp_tui import CheckedPlan, PlanOptions, SegmentLimits, plan_checked
 from ptp_tui.cli import app
 from ptp_tui.continuous import plan_continuous
 from ptp_tui.errors import PtpError
@@ -112,7 +112,7 @@ def puma():
 
 
 def test_plan_checked_is_what_ptp_plan_torque_safe_does(puma, tmp_path):
-    result = plan_checked(puma, PUMA_WAYPOINTS, torque_safe=True)
+    result = plan_checked(puma, PUMA_WAYPOINTS, PlanOptions(torque_safe=True))
     assert isinstance(result, CheckedPlan) and result.ok and result.report.ok
     assert list(result.torque_safe.slowed) == [0, 1] and result.torque_safe.time_cost > 0
     csv = tmp_path / "puma.csv"
@@ -125,18 +125,25 @@ def test_plan_checked_is_what_ptp_plan_torque_safe_does(puma, tmp_path):
 def test_plan_checked_without_torque_safety_reports_the_failure(puma):
     result = plan_checked(puma, PUMA_WAYPOINTS)
     assert result.torque_safe is None and not result.ok and result.report.violations()[0].quantity == "torque"
-    unverified = plan_checked(puma, PUMA_WAYPOINTS, verify=False)
+    unverified = plan_checked(puma, PUMA_WAYPOINTS, PlanOptions(verify=False))
     assert unverified.report is None and not unverified.ok
     assert unverified.trajectory.total_time == result.trajectory.total_time
 
 
 def test_plan_checked_continuous_and_tabulated(puma, paper6, table6):
-    continuous = plan_checked(puma, PUMA_WAYPOINTS, "continuous", torque_safe=True)
+    continuous = plan_checked(puma, PUMA_WAYPOINTS, PlanOptions(("continuous",), torque_safe=True))
     assert continuous.ok and continuous.trajectory.method == "continuous" and not continuous.torque_safe.slowed.size
-    tabulated = plan_checked(paper6, table6, "reference", "C")
+    tabulated = plan_checked(paper6, table6, PlanOptions(("reference",), "C"))
     assert tabulated.ok and tabulated.trajectory.total_time == pytest.approx(6.8446, abs=5e-5)
     with pytest.raises(PtpError, match="needs a dynamic model"):
-        plan_checked(paper6, table6, torque_safe=True)
+        plan_checked(paper6, table6, PlanOptions(torque_safe=True))
+
+
+def test_plan_checked_checks_its_options_as_ptp_plan_does(paper6, table6):
+    with pytest.raises(PtpError, match=re.escape("plan_checked: accel 'fast' is unknown")):
+        plan_checked(paper6, table6, PlanOptions(accel="fast"))
+    with pytest.raises(PtpError, match="plan_checked: plans one method, not proposed, reference"):
+        plan_checked(paper6, table6, PlanOptions(("proposed", "reference", "proposed"), "C"))
 
 
 def test_verify_takes_per_joint_vectors(paper6, table6):
