@@ -10,11 +10,8 @@ are the motion that was verified.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
-
 import numpy as np
 import polars as pl
 
@@ -22,11 +19,9 @@ from ptp_tui.consistency import (
     check_columns, check_owned, check_runs, check_samples, check_verify, read_parquet, read_samples, read_verify,
 )
 from ptp_tui.dataset import companion, segment_files
+from ptp_tui.dataset_read import part_trajectories
 from ptp_tui.errors import PtpError
-from ptp_tui.motion import Motion
-from ptp_tui.results import trajectory_from_segments
 from ptp_tui.robot import Robot
-from ptp_tui.robot_folder import load_robot
 from ptp_tui.verify import TOLERANCE, VerifyReport, verify_plan
 
 STATE_COLUMNS = ("q", "qd", "qdd", "qddd")
@@ -86,7 +81,8 @@ def _recheck_part(out_dir: Path, segments_path: Path, robot: str | None, robots:
         if table is not None:
             check_owned(table, held, path, segments_path)
     results = []
-    for source, method, run, bot, traj in part_trajectories(out_dir, segments_path, segments, robot, robots):
+    for w, bot in part_trajectories(out_dir, segments_path, segments, robot, robots):
+        source, method, run, traj = w.source, w.method, w.run, w.trajectory
         mine = (pl.col("source") == source) & (pl.col("method") == method)
         written = None if samples is None else samples.filter(mine)
         if written is not None:
@@ -94,49 +90,13 @@ def _recheck_part(out_dir: Path, segments_path: Path, robot: str | None, robots:
         if verified is not None:
             check_verify(verified.filter(mine), traj, source, method, verify_path)
         times = None if written is None else np.unique(written["t"].to_numpy())
-        accel = run.get("accel") or "paper"
-        config = run.get("config") if not bot.has_dynamics else None
+        accel = run.accel or "paper"
+        config = run.config if not bot.has_dynamics else None
         report = verify_plan(bot, traj, config, accel, times=times)
         error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
-        recorded = run.get("tolerance"), bool(run.get("torque_safe"))
+        recorded = run.tolerance, bool(run.torque_safe)
         results.append(Recheck(segments_path, source, method, bot, config, accel, *recorded, report, error, when))
     return results
-
-
-def part_trajectories(
-    out_dir: Path, path: Path, segments: pl.DataFrame, robot: str | None, robots: dict[tuple, Robot]
-) -> Iterator[tuple[str, str, dict[str, Any], Robot, Motion]]:
-    """Each (source, method) of the segments part at `path`: its run parameters, the robot they record (or
-    `robot`; loaded once per distinct run in `robots`) and its trajectory, rebuilt exactly, with that robot's joints."""
-    for (source, method), frame in segments.group_by("source", "method", maintain_order=True):
-        run = frame.row(0, named=True)
-        key = (robot, run.get("robot_folder"), run.get("robot"), run.get("torque_margin"), run.get("accel_time"))
-        if key not in robots:
-            robots[key] = recorded_robot(out_dir, robot, run)
-        bot = robots[key]
-        traj = trajectory_from_segments(frame)
-        if traj.joint_names != bot.joint_names:
-            raise PtpError(f"{path}: {source} ({method}) has joints {', '.join(traj.joint_names)}; "
-                           f"robot {bot.name} has {', '.join(bot.joint_names)}")
-        yield str(source), str(method), run, bot, traj
-
-
-def recorded_robot(out_dir: Path, given: str | None, run: dict) -> Robot:
-    """The robot a run was planned with: `given`, else its recorded folder or bundled name, with its recorded
-    torque margin and time to reach constant acceleration (they set the limits)."""
-    name = given or _recorded(run)
-    if name is None:
-        raise PtpError(f"{out_dir / 'segments.parquet'}: no robot is recorded for {run['source']}; pass --robot")
-    bot = load_robot(name)
-    changes = {k: run[k] for k in ("torque_margin", "accel_time") if run.get(k) is not None and given is None}
-    return replace(bot, **changes) if changes else bot
-
-
-def _recorded(run: dict) -> str | None:
-    folder = run.get("robot_folder")
-    if folder and Path(folder).is_dir():
-        return folder
-    return run.get("robot")
 
 
 def _sample_error(traj: object, written: pl.DataFrame) -> tuple[float, float]:

@@ -8,7 +8,9 @@ from it evaluates exactly like the one that was planned, at any rate.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -112,9 +114,31 @@ def names_at(names: tuple[str, ...], index: np.ndarray) -> pl.Series:
     return pl.Series([*names, None], dtype=NAME)[np.where(index >= 0, index, len(names))]
 
 
-def run_columns(run: dict[str, Any] | None) -> dict[str, pl.Expr]:
-    """The RUN_COLUMNS of `run` (null where it lacks one), repeated on every row."""
-    return {col: constant((run or {}).get(col), dtype) for col, dtype in RUN_COLUMNS.items()}
+@dataclass(frozen=True)
+class RunParameters:
+    """What a run was planned with, one field per RUN_COLUMNS column (None: unknown)."""
+
+    robot: str | None = None
+    robot_folder: str | None = None
+    config: str | None = None  # tabulated robots
+    accel: str | None = None  # dynamic robots
+    torque_margin: float | None = None
+    accel_time: float | None = None
+    urdf_limits: str | None = None
+    tolerance: str | None = None
+    torque_safe: bool | None = None
+
+    def columns(self) -> dict[str, pl.Expr]:
+        """The RUN_COLUMNS, each repeated on every row of a frame (null where unknown)."""
+        return {col: constant(getattr(self, col), dtype) for col, dtype in RUN_COLUMNS.items()}
+
+    @classmethod
+    def from_row(cls, row: Mapping[str, Any]) -> RunParameters:
+        """The parameters a written row records (segments, verify or runs; a column it lacks is unknown)."""
+        return cls(**{col: row.get(col) for col in RUN_COLUMNS})
+
+
+UNKNOWN = RunParameters()
 
 
 def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
@@ -163,18 +187,16 @@ def sample_torques(robot: Robot | None, state: Any) -> tuple[Any, Any]:
 
 def run_parameters(
     robot: Robot, config: str | None, accel: str, tolerance: str | None = None, torque_safe: bool = False
-) -> dict[str, Any]:
-    """The RUN_COLUMNS values of a plan on `robot`: config for tabulated robots, accel for dynamic ones."""
-    return {
-        "robot": robot.name, "robot_folder": str(robot.folder.resolve()),
-        "config": None if robot.has_dynamics else (config or robot.default_config),
-        "accel": accel if robot.has_dynamics else None,
-        "torque_margin": robot.torque_margin, "accel_time": robot.accel_time, "urdf_limits": robot.urdf_limits,
-        "tolerance": tolerance, "torque_safe": torque_safe,
-    }
+) -> RunParameters:
+    """The parameters of a plan on `robot`: config for tabulated robots, accel for dynamic ones."""
+    return RunParameters(
+        robot.name, str(robot.folder.resolve()),
+        None if robot.has_dynamics else (config or robot.default_config), accel if robot.has_dynamics else None,
+        robot.torque_margin, robot.accel_time, robot.urdf_limits, tolerance, torque_safe,
+    )
 
 
-def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+def segments_frame(traj: Trajectory, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
     """One row per segment and joint: displacements, limits, scale factors, the exact profile and `run`'s parameters."""
     if isinstance(traj, ContinuousTrajectory):
         return continuous_segments_frame(traj, source, run)
@@ -204,7 +226,7 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
         "j_limit": traj.limits.jerk.ravel(),
         "vsf": traj.vsf.ravel(), "asf": traj.asf.ravel(), "jsf": traj.jsf.ravel(),
         **per_row(each, n_j),
-        **run_columns(run),
+        **run.columns(),
         **{col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()},
     }
     return framed(data, SEGMENT_SCHEMA)
@@ -294,7 +316,7 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTraj
     )
 
 
-def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
     """The segments rows of a continuous trajectory: the point-to-point columns that apply, and its own."""
     n_s, n_j = traj.n_segments, len(traj.joint_names)
     rows = n_s * n_j
@@ -317,7 +339,7 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict
         "qd_end": passing.qd[1:].ravel(), "qdd_end": passing.qdd[1:].ravel(),
         "deviation_end": traj.deviation[1:].ravel(), "tolerance_end": traj.tolerance[1:].ravel(),
     })
-    data.update(run_columns(run))
+    data.update(run.columns())
     return framed(data, SEGMENT_SCHEMA)
 
 
@@ -396,7 +418,7 @@ def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
 
 
 def write_plan(
-    trajs: list[Motion], out: Path, rate: float, source: str, run: dict[str, Any] | None = None, reports: list | None = None,
+    trajs: list[Motion], out: Path, rate: float, source: str, run: RunParameters = UNKNOWN, reports: list | None = None,
     robot: Robot | None = None,
 ) -> None:
     """Write the segments (with the `run` parameters), at a positive rate the samples (with torques on a `robot`
@@ -440,9 +462,41 @@ RUNS_SCHEMA = {
 }
 
 
-def runs_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
-    """The runs table from one dict per input and method (keys it lacks are null, others are ignored)."""
-    return pl.DataFrame([{col: row.get(col) for col in RUNS_SCHEMA} for row in rows], schema=RUNS_SCHEMA)
+@dataclass(frozen=True)
+class RunRow:
+    """One input planned with one method in a batch run: a row of runs.parquet (RUNS_SCHEMA), less the job's
+    own columns, which are the job's (runs_frame adds them)."""
+
+    source: str
+    method: str
+    status: str  # ok, error, or skipped (unchanged since its last success)
+    run: RunParameters
+    content_hash: str | None = None
+    n_segments: int | None = None
+    total_time: float | None = None
+    plan_seconds: float | None = None
+    planned_at: datetime | None = None
+    verified: bool | None = None
+    error: str | None = None
+
+    def flat(self) -> dict[str, Any]:
+        """The row as one mapping, its run's parameters first (how runs_frame and a part's metadata take it)."""
+        return {**vars(self.run), **{f.name: getattr(self, f.name) for f in fields(self) if f.name != "run"}}
+
+    @classmethod
+    def from_flat(cls, data: Mapping[str, Any]) -> RunRow:
+        """A row from its flat mapping (a key it lacks is None; planned_at may be ISO 8601 text, as JSON has it)."""
+        own = {f.name: data.get(f.name) for f in fields(cls) if f.name != "run"}
+        if isinstance(own["planned_at"], str):
+            own["planned_at"] = datetime.fromisoformat(own["planned_at"])
+        return cls(run=RunParameters.from_row(data), **own)
+
+
+def runs_frame(rows: Sequence[RunRow], **job: Any) -> pl.DataFrame:
+    """The runs table: a row per RunRow, with the `job` columns (its name, blend, rate, ...) on every row; a column
+    neither gives is null."""
+    flat = ({**row.flat(), **job} for row in rows)
+    return pl.DataFrame([{col: values.get(col) for col in RUNS_SCHEMA} for values in flat], schema=RUNS_SCHEMA)
 
 
 # Verification (verify.py): for every trajectory, segment, joint and quantity, the worst sample.
@@ -453,7 +507,7 @@ VERIFY_SCHEMA = {
 }
 
 
-def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
+def verify_frame(report: Any, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
     """A `verify.VerifyReport` as rows by segment, joint and quantity: worst value, limit, utilisation, time, pass."""
     from ptp_tui.verify import UNITS
 
@@ -472,5 +526,5 @@ def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) ->
         "value": flat(report.value), "limit": flat(report.limit), "utilisation": flat(report.utilisation),
         "time": flat(report.time), "passed": flat(report.passed),
     }
-    data.update(run_columns(run))
+    data.update(run.columns())
     return framed(data, VERIFY_SCHEMA)

@@ -10,11 +10,14 @@ import stat
 import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ptp_tui.dataset import part_name
 from ptp_tui.errors import PtpError
 from ptp_tui.options import Naming, PlanOptions, check_options, check_rate
+
+if TYPE_CHECKING:
+    from ptp_tui.results import RunParameters
 
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
 JOB_KEYS = {
@@ -138,7 +141,7 @@ class Batch:
     robot_folder: Path
     inputs: tuple[Input, ...]
     fingerprint: str
-    run: dict[str, Any]  # robot, config, accel as recorded in segments and runs
+    run: RunParameters  # robot, config, accel, ... as recorded in segments and runs
 
 
 def expand_inputs(job: Job) -> tuple[Input, ...]:

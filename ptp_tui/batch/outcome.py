@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from datetime import datetime
-from typing import Any
+from typing import TYPE_CHECKING
 
 from ptp_tui.batch.job import Batch
+
+if TYPE_CHECKING:
+    from ptp_tui.results import RunRow
 
 def stamp() -> str:
     """Local time now, ISO 8601 with its UTC offset, to the second."""
@@ -19,7 +22,7 @@ class Outcome:
 
     source: str
     status: str
-    rows: tuple[dict[str, Any], ...]  # runs rows, one per method
+    rows: tuple[RunRow, ...]  # one per method
     error: str | None = None
     seconds: float = 0.0
     at: str = field(default_factory=stamp)

@@ -13,9 +13,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ptp_tui.dataset import HASH_KEY, RUNS_KEY, TABLES, held, read_json_key, table_paths
+
+if TYPE_CHECKING:
+    from ptp_tui.results import RunRow
 
 
 @dataclass(frozen=True)
@@ -23,7 +26,7 @@ class Planned:
     """One input planned and ready to write: its content hash, its runs rows, and its frame of each table."""
 
     key: str
-    rows: tuple[dict[str, Any], ...]
+    rows: tuple[RunRow, ...]
     frames: dict[str, Any]  # table -> polars DataFrame
 
 
@@ -32,7 +35,7 @@ class PartState:
     """What a part's files say about their inputs: the content hash of each by table, and the runs rows."""
 
     hashes: dict[str, dict[str, str]]  # table -> source -> content hash
-    runs: dict[str, list[dict[str, Any]]]  # source -> its runs rows, from the segments file
+    runs: dict[str, list[dict[str, Any]]]  # source -> its runs rows (RunRow.flat(), as JSON), from the segments file
 
 
 def read_state(output: Path, part: str) -> PartState:
@@ -42,7 +45,7 @@ def read_state(output: Path, part: str) -> PartState:
     return PartState({table: held(path) for table, path in paths.items()}, runs)
 
 
-def finished_rows(state: PartState, source: str, key: str, wanted: set[str]) -> list[dict[str, Any]] | None:
+def finished_rows(state: PartState, source: str, key: str, wanted: set[str]) -> list[RunRow] | None:
     """The runs rows of `source` if every method succeeded from `key` and exactly the wanted tables hold it,
     each planned from `key`; None if the input must be planned again."""
     for table in TABLES:
@@ -52,7 +55,9 @@ def finished_rows(state: PartState, source: str, key: str, wanted: set[str]) -> 
     rows = state.runs.get(source)
     if not isinstance(rows, list) or not rows or any(r.get("status") != "ok" for r in rows):
         return None
-    return [{**r, "planned_at": datetime.fromisoformat(r["planned_at"])} for r in rows]
+    from ptp_tui.results import RunRow
+
+    return [RunRow.from_flat(r) for r in rows]
 
 
 def write_part(
@@ -82,7 +87,7 @@ def write_part(
             frames[paths[table]] = pl.concat([*rows, *fresh]).sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
-        runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: list(p.rows) for s, p in planned.items()}}
+        runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: [r.flat() for r in p.rows] for s, p in planned.items()}}
         stored = json.dumps(dict(sorted(runs.items())), default=datetime.isoformat)
         own[paths["segments"]][RUNS_KEY] = stored
     write_all_atomic(frames, None, before_rename, own)

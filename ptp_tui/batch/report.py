@@ -12,7 +12,7 @@ def log_line(outcome: Outcome) -> str:
     head = f"{outcome.at} {outcome.status:<7} {outcome.source}"
     if outcome.status == "error":
         return f"{head}: {outcome.error}"
-    times = ", ".join(f"{r['method']} {r['total_time']:.4f} s" for r in outcome.rows)
+    times = ", ".join(f"{r.method} {r.total_time:.4f} s" for r in outcome.rows)
     when = f"in {outcome.seconds:.3f} s" if outcome.status == "ok" else "unchanged since its last success"
     return f"{head}: {times} ({when})"
 
@@ -59,8 +59,8 @@ def method_summary(result: Result) -> list[dict[str, Any]]:
     """Per method, the inputs that passed (ok or skipped) by cycle time: fastest, slowest, total; and failures."""
     summary = []
     for method in result.batch.job.methods:
-        rows = [r for o in result.outcomes for r in o.rows if r["method"] == method]
-        passed = sorted((r["total_time"], r["source"]) for r in rows if r["status"] in ("ok", "skipped"))
+        rows = [r for o in result.outcomes for r in o.rows if r.method == method]
+        passed = sorted((r.total_time, r.source) for r in rows if r.status in ("ok", "skipped"))
         summary.append({
             "method": method, "passed": len(passed), "failed": len(rows) - len(passed),
             "fastest": {"source": passed[0][1], "total_time": passed[0][0]} if passed else None,

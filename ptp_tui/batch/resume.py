@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +35,7 @@ def done_outcomes(batch: Batch, items: list[Input] | tuple[Input, ...]) -> dict[
             states[item.part] = read_state(batch.job.output, item.part)
         rows = finished_rows(states[item.part], item.source, key, wanted)
         if rows is not None:
-            done[item.source] = Outcome(item.source, "skipped", tuple({**r, "status": "skipped"} for r in rows))
+            done[item.source] = Outcome(item.source, "skipped", tuple(replace(r, status="skipped") for r in rows))
     return done
 
 
@@ -60,11 +61,10 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
     from ptp_tui.results import runs_frame, write_atomic
 
     job = batch.job
-    params = {
-        "job": job.name, "blend": job.blend, "tolerance": job.tolerance, "rate": job.rate, "verify": job.verify,
-        "degrees": job.degrees, "torque_safe": job.torque_safe,
-    }
-    rows = runs_frame([{**row, **params} for o in outcomes for row in o.rows])
+    rows = runs_frame(
+        [row for o in outcomes for row in o.rows], job=job.name, blend=job.blend, tolerance=job.tolerance,
+        rate=job.rate, verify=job.verify, degrees=job.degrees, torque_safe=job.torque_safe,
+    )
     write_atomic(pl.concat([rows, earlier_runs(batch, rows.schema)]), job.output / RUNS)
 
 

@@ -9,10 +9,10 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ptp_tui.batch.job import Batch, Input
 from ptp_tui.batch.outcome import Outcome
@@ -20,6 +20,9 @@ from ptp_tui.batch.parts import Planned, write_part
 from ptp_tui.batch.resume import content_key, done_outcomes
 from ptp_tui.batch.workers import _stop, holds_lock
 from ptp_tui.errors import PtpError
+
+if TYPE_CHECKING:
+    from ptp_tui.results import RunRow
 
 CHUNK = 16  # inputs read and planned together (planner.plan_many), then verified one by one
 
@@ -131,14 +134,16 @@ def run_input(batch: Batch, item: Input, ready: Prepared | None = None) -> tuple
     except Exception as exc:  # one bad input must not stop the batch: record it, keep its earlier rows, go on
         message = error_message(exc, item.path)
         rows = tuple(error_row(batch, item, m, message, key) for m in batch.job.methods)
-    failed = [r["error"] for r in rows if r["status"] == "error"]
+    failed = [r.error for r in rows if r.status == "error"]
     status = "error" if failed else "ok"
     return Outcome(item.source, status, rows, failed[0] if failed else None, time.perf_counter() - start), done
 
 
-def error_row(batch: Batch, item: Input, method: str, message: str, key: str | None) -> dict[str, Any]:
+def error_row(batch: Batch, item: Input, method: str, message: str, key: str | None) -> RunRow:
     """The runs row of a method that failed on an input."""
-    return {**batch.run, "source": item.source, "method": method, "status": "error", "error": message, "content_hash": key}
+    from ptp_tui.results import RunRow
+
+    return RunRow(item.source, method, "error", batch.run, key, error=message)
 
 
 def error_message(exc: Exception, path: Path) -> str:
@@ -158,7 +163,7 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
     import polars as pl
 
     from ptp_tui.pipeline import verify_runs
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame
+    from ptp_tui.results import RunRow, samples_frame, segments_frame, verify_frame
     from ptp_tui.waypoints import read_waypoints
 
     job = batch.job
@@ -167,7 +172,7 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
         item.path, robot.joint_names, robot.position_limits, job.degrees, robot.prismatic
     )
     planned: dict[str, Any] = {}
-    rows: dict[str, dict[str, Any]] = {}
+    rows: dict[str, RunRow] = {}
     failure: PtpError | None = None
     for method in job.methods:
         try:
@@ -177,23 +182,20 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
             rows[method] = error_row(batch, item, method, str(exc), key)
             continue
         planned[method] = traj
-        rows[method] = {
-            **batch.run, "source": item.source, "method": method, "status": "ok", "content_hash": key,
-            "n_segments": traj.n_segments, "total_time": traj.total_time,
-            "plan_seconds": seconds, "planned_at": datetime.now(timezone.utc),
-        }
+        at = datetime.now(timezone.utc)
+        rows[method] = RunRow(item.source, method, "ok", batch.run, key, traj.n_segments, traj.total_time, seconds, at)
     if failure is not None and not planned:
         raise failure
     trajs = list(planned.values())
     frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs])} if job.rate > 0 else {}
     reports = verify_runs(robot, trajs, job.options) if job.verify else []
     for method, report in zip(planned, reports):
-        rows[method]["verified"] = report.ok
+        rows[method] = replace(rows[method], verified=report.ok)
         if not report.ok:
             from ptp_tui.verify_text import format_violation
 
             worst = format_violation(report.violations()[0])
-            rows[method].update(status="error", error=f"{method}: verification failed: {worst}")
+            rows[method] = replace(rows[method], status="error", error=f"{method}: verification failed: {worst}")
     if reports:
         frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
     frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])

@@ -11,7 +11,7 @@ from ptp_tui.dataset import input_name, plan_paths, segment_files
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import Trajectory
 from ptp_tui.consistency import read_parquet
-from ptp_tui.recheck import part_trajectories
+from ptp_tui.dataset_read import part_trajectories
 from ptp_tui.robot import Robot
 
 
@@ -48,8 +48,8 @@ def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple,
     """The trajectories of one segments file, each named for its input (its batch name or file stem) and method."""
     batch = path.name != plan_paths(path.parent)["segments"].name  # a batch part holds many inputs
     return [
-        Written(f"{input_name(source) if batch else Path(source).stem}.{method}", source, method, traj, bot)
-        for source, method, _, bot, traj in part_trajectories(out_dir, path, read_parquet(path), robot, robots)
+        Written(f"{input_name(w.source) if batch else Path(w.source).stem}.{w.method}", w.source, w.method, w.trajectory, bot)
+        for w, bot in part_trajectories(out_dir, path, read_parquet(path), robot, robots)
     ]
 
 

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, replace
 from functools import cached_property, partial
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,8 +23,11 @@ from ptp_tui.pipeline import plan_file
 from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot, load_robot
 from ptp_tui.robot_path import package_data
-from ptp_tui.tui.loader import Written
+from ptp_tui.dataset_read import Written
 from ptp_tui.verify import VerifyReport
+
+if TYPE_CHECKING:
+    from ptp_tui.results import RunParameters
 
 EXAMPLE = package_data("jobs") / "table6.csv"  # the paper's Table 6
 EXAMPLE_ROBOT = "paper6"
@@ -120,11 +123,11 @@ class Run:
         """Keep a verification computed elsewhere (the app verifies in a child process) as `checked`."""
         self.__dict__["checked"] = checked
 
-    def parameters(self) -> dict[str, Any]:
-        """The run's results.RUN_COLUMNS values."""
-        from ptp_tui.results import run_parameters
+    def parameters(self) -> RunParameters:
+        """What the run was planned with, as its written results record it."""
+        from ptp_tui.results import UNKNOWN, run_parameters
 
-        return run_parameters(self.robot, self.config, self.accel, self.tolerance, self.torque_safe) if self.robot else {}
+        return run_parameters(self.robot, self.config, self.accel, self.tolerance, self.torque_safe) if self.robot else UNKNOWN
 
 
 class Session:
@@ -204,26 +207,25 @@ class Session:
 
     def add_results(self, folder: str | Path) -> list[Run]:
         """Read every trajectory written under `folder` and add the runs."""
-        from ptp_tui.tui.loader import read_results
+        from ptp_tui.dataset_read import read_results
 
         written, problems = read_results(Path(folder))
         self.notes.extend(problems)
         robots: dict[tuple, tuple[Robot | None, str]] = {}
         runs = []
         for w in written:
-            key = tuple(w.run.get(k) for k in ("robot", "robot_folder", "torque_margin", "accel_time"))
+            key = (w.run.robot, w.run.robot_folder, w.run.torque_margin, w.run.accel_time)
             if key not in robots:
                 robots[key] = _written_robot(w.run)
             bot, note = robots[key]
             if bot is not None and w.trajectory is not None and bot.joint_names != w.trajectory.joint_names:
                 theirs = ", ".join(w.trajectory.joint_names)
                 bot, note = None, f"robot {bot.name}'s joints ({', '.join(bot.joint_names)}) are not the results' ({theirs})"
-            blend = w.run.get("blend") or getattr(w.trajectory, "blend", None) or "through"
-            tolerance = w.run.get("tolerance")
+            blend, tolerance = w.blend or "through", w.run.tolerance
             zone = parse_zone(tolerance) if blend == "zone" and tolerance else None
             runs.append(Run(
-                w.source, w, bot, w.run.get("config"), w.run.get("accel") or "paper", blend, zone, tolerance,
-                bool(w.run.get("torque_safe")), note=note,
+                w.source, w, bot, w.run.config, w.run.accel or "paper", blend, zone, tolerance,
+                bool(w.run.torque_safe), note=note,
             ))
         self.runs.extend(runs)
         return runs
@@ -342,9 +344,9 @@ def _number(what: str, value: Any) -> float:
     return number
 
 
-def _written_robot(run: dict[str, Any]) -> tuple[Robot | None, str]:
+def _written_robot(run: RunParameters) -> tuple[Robot | None, str]:
     """The robot written results name (their folder first, then the name), with their margin and time."""
-    names = [run.get("robot_folder"), run.get("robot")]
+    names = [run.robot_folder, run.robot]
     candidates = [n for n in names if n]
     if not candidates:
         return None, "the results do not name their robot"
@@ -355,7 +357,7 @@ def _written_robot(run: dict[str, Any]) -> tuple[Robot | None, str]:
         except PtpError as exc:
             problems.append(str(exc))
             continue
-        margin, time = run.get("torque_margin"), run.get("accel_time")
+        margin, time = run.torque_margin, run.accel_time
         return replace(
             bot,
             torque_margin=bot.torque_margin if margin is None else margin,

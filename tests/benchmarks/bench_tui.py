@@ -64,7 +64,7 @@ def batch_folder(n: int) -> Path:
     it out; written once (a real `ptp batch` of 10,000 files takes minutes on this machine)."""
     from ptp_tui.api import plan_robot
     from ptp_tui.dataset import HASH_KEY, part_name
-    from ptp_tui.results import run_parameters, runs_frame, segments_frame, write_atomic
+    from ptp_tui.results import RunParameters, RunRow, run_parameters, runs_frame, segments_frame, write_atomic
     from ptp_tui.robot import load_robot
 
     import polars as pl
@@ -81,8 +81,8 @@ def batch_folder(n: int) -> Path:
         source = f"inputs/path_{i:05d}.csv"
         trajs = [plan_robot(bot, rng.uniform(-1, 1, (3, 6)), m, "C") for m in ("proposed", "reference")]
         parts.setdefault(part_name(source), {})[source] = pl.concat([segments_frame(t, source, run) for t in trajs])
-        rows += [{"source": source, "method": t.method, "status": "ok", "n_segments": t.n_segments,
-                  "total_time": t.total_time, "robot": "paper6", "config": "C"} for t in trajs]
+        listed = RunParameters(robot="paper6", config="C")
+        rows += [RunRow(source, t.method, "ok", listed, n_segments=t.n_segments, total_time=t.total_time) for t in trajs]
     for part, frames in parts.items():
         hashes = json.dumps(dict.fromkeys(sorted(frames), "bench"))
         write_atomic(pl.concat(list(frames.values())), out / f"segments-{part}.parquet", {HASH_KEY: hashes})

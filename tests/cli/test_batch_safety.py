@@ -212,12 +212,12 @@ def test_a_method_that_fails_leaves_the_methods_that_passed(tmp_path, monkeypatc
                      0.0, False, True)
     result = run_batch(prepare(job))
     (outcome,) = result.outcomes
-    assert outcome.status == "error" and [r["status"] for r in outcome.rows] == ["ok", "error"]
+    assert outcome.status == "error" and [r.status for r in outcome.rows] == ["ok", "error"]
     assert set(pl.read_parquet(tmp_path / "out" / "segments*.parquet")["method"]) == {"proposed"}
     from ptp_tui.batch.report import summary_json
 
     assert [(m["passed"], m["failed"]) for m in summary_json(result)["by_method"]] == [(1, 0), (0, 1)]
-    assert run_batch(prepare(job)).outcomes[0].rows[1]["status"] == "error"  # planned again, not skipped
+    assert run_batch(prepare(job)).outcomes[0].rows[1].status == "error"  # planned again, not skipped
 
 
 @pytest.mark.parametrize(("flags", "message"), [

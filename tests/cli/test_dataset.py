@@ -14,7 +14,7 @@ from conftest import TABLE6
 from helpers import cron, write_inputs
 from ptp_tui.cli import app
 from ptp_tui.dataset import HASH_KEY, companion, part_name, plan_paths, segment_files, source_paths
-from ptp_tui.tui.loader import read_results
+from ptp_tui.dataset_read import read_results
 
 
 def test_companion_names_the_same_part_of_another_table():

@@ -19,7 +19,7 @@ from ptp_tui.cli import app as cli
 from ptp_tui.errors import PtpError
 from ptp_tui.results import trajectory_from_segments
 from ptp_tui.robot import load_robot
-from ptp_tui.tui.loader import read_results
+from ptp_tui.dataset_read import read_results
 from ptp_tui.tui.plot import curves, limit_lines, quantities
 from ptp_tui.tui.session import Session
 from ptp_tui.waypoints import read_waypoints

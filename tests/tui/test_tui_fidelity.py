@@ -172,7 +172,7 @@ def test_a_resumed_batch_opens_its_skipped_runs_too_unread(tmp_path, monkeypatch
     def no_read(*args, **kwargs):
         raise AssertionError("a part file was read to open the folder")
 
-    monkeypatch.setattr("ptp_tui.tui.loader.read_file", no_read)
+    monkeypatch.setattr("ptp_tui.dataset_read.read_file", no_read)
     runs = Session().add_results(out)
     assert sorted((r.source.rsplit("/", 1)[-1], r.method) for r in runs) == [
         (f"ur5e_00{i}.csv", m) for i in (1, 2, 3) for m in ("proposed", "reference")]

@@ -69,7 +69,7 @@ def test_a_written_run_that_cannot_be_read_is_told_and_the_app_keeps_running(tmp
 
     from ptp_tui.cli import app as cli
     from ptp_tui.dataset import part_name
-    from ptp_tui.results import runs_frame, write_atomic
+    from ptp_tui.results import RunParameters, RunRow, runs_frame, write_atomic
     from test_tui_keys import notes
 
     args = ["plan", str(TABLE6), "-r", "paper6", "--rate", "0", "--no-verify", "--out", str(tmp_path)]
@@ -80,8 +80,8 @@ def test_a_written_run_that_cannot_be_read_is_told_and_the_app_keeps_running(tmp
     batch = tmp_path / "batch"
     batch.mkdir()
     frame.drop("motion_q0").write_parquet(batch / f"segments-{part_name(source)}.parquet")
-    rows = [{"source": source, "method": m, "status": "ok", "n_segments": 8, "total_time": 1.0, "robot": "paper6",
-             "config": "C"} for m in ("proposed", "reference")]
+    run = RunParameters(robot="paper6", config="C")
+    rows = [RunRow(source, m, "ok", run, n_segments=8, total_time=1.0) for m in ("proposed", "reference")]
     write_atomic(runs_frame(rows), batch / "runs.parquet")
     session = Session()
     session.add_results(batch)
