@@ -4,22 +4,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
-from ptp_tui.continuous import ContinuousTrajectory
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import cannot_hold, configuration_limits
+from ptp_tui.motion import Motion
 from ptp_tui.options import PlanOptions, check_options
 from ptp_tui.pipeline import METHODS, plan_file, plan_robot  # noqa: F401  (METHODS, plan_robot: the API's names)
 from ptp_tui.pipeline import PlannedRun as CheckedPlan
-from ptp_tui.planner import Trajectory
 from ptp_tui.robot import Robot
 from ptp_tui.summaries import (
     ContinuousSegmentRow, DynamicConfiguration, JointLimits, LimitsSummary, SegmentRow, TabulatedConfiguration,
     TabulatedJointLimits, TrajectorySummary,
 )
+
+if TYPE_CHECKING:
+    from ptp_tui.continuous import ContinuousTrajectory
 
 Row = TypeVar("Row", SegmentRow, ContinuousSegmentRow)
 
@@ -34,15 +36,13 @@ def plan_checked(robot: Robot, positions: np.ndarray, options: PlanOptions = Pla
     return plan_file(robot, positions, checked).runs[0]
 
 
-def segment_summary(
-    traj: Trajectory | ContinuousTrajectory, take: np.ndarray | None = None
-) -> list[SegmentRow] | list[ContinuousSegmentRow]:
+def segment_summary(traj: Motion, take: np.ndarray | None = None) -> list[SegmentRow] | list[ContinuousSegmentRow]:
     """Per segment (those at the indices `take`, default all): duration, max-displacement joint, operational
     factors and limiting joints.
 
     Every column is computed once over all segments, so the cost is linear in their number.
     """
-    if isinstance(traj, ContinuousTrajectory):
+    if traj.blend is not None:
         return continuous_summary(traj, take)
     pick = slice(None) if take is None else take
     names = np.array([*traj.joint_names, None], dtype=object)  # index -1: no joint
@@ -94,13 +94,10 @@ def continuous_summary(traj: ContinuousTrajectory, take: np.ndarray | None = Non
     })
 
 
-def trajectory_summary(
-    traj: Trajectory | ContinuousTrajectory, source: str, take: np.ndarray | None = None
-) -> TrajectorySummary:
+def trajectory_summary(traj: Motion, source: str, take: np.ndarray | None = None) -> TrajectorySummary:
     """The whole plan, whose `json()` is what `ptp plan --json` prints (only the segments at `take`, if given)."""
-    blend = traj.blend if isinstance(traj, ContinuousTrajectory) else None
     rows = tuple(segment_summary(traj, take))
-    return TrajectorySummary(source, traj.method, blend, traj.total_time, traj.n_segments, rows)
+    return TrajectorySummary(source, traj.method, traj.blend, traj.total_time, traj.n_segments, rows)
 
 
 def limits_summary(robot: Robot, configurations: list[np.ndarray] | None = None) -> LimitsSummary:

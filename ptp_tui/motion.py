@@ -24,6 +24,11 @@ class Motion(Protocol):
     limits: SegmentLimits  # the limits each segment was planned against
 
     @property
+    def blend(self) -> str | None:
+        """How the waypoints are passed in motion ("through" or "zone"); None where the motion stops at each."""
+        ...
+
+    @property
     def n_segments(self) -> int: ...
 
     @property

@@ -106,6 +106,11 @@ class Trajectory:
     start_times: np.ndarray  # (n_seg,)
 
     @property
+    def blend(self) -> None:
+        """None: every segment ends at rest on its waypoint (the continuous method's trajectories blend)."""
+        return None
+
+    @property
     def n_segments(self) -> int:
         return int(self.max_joint.shape[0])
 

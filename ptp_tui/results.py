@@ -196,9 +196,9 @@ def run_parameters(
     )
 
 
-def segments_frame(traj: Trajectory, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
+def segments_frame(traj: Motion, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
     """One row per segment and joint: displacements, limits, scale factors, the exact profile and `run`'s parameters."""
-    if isinstance(traj, ContinuousTrajectory):
+    if traj.blend is not None:
         return continuous_segments_frame(traj, source, run)
     n_s, n_j = traj.dsf.shape
     moving = traj.max_joint >= 0
