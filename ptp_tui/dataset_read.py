@@ -95,7 +95,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     others it lists whose part is missing; a run skipped as unchanged is a success of an earlier run."""
     import polars as pl
 
-    from ptp_tui.results import RunParameters
+    from ptp_tui.results import RUN_COLUMNS, RunParameters
 
     try:
         frame = pl.read_parquet(runs)
@@ -105,12 +105,14 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     if any(c not in frame.columns for c in wanted):
         raise PtpError(f"{runs}: not a runs table (needs columns {', '.join(wanted)})")
     out, missing = [], 0
+    known: dict[tuple, RunParameters] = {}  # the runs of a job share their parameters: one object for them all
     for row in frame.filter(pl.col("status").is_in(DONE)).iter_rows(named=True):
         file = source_paths(runs.parent, row["source"])["segments"]
         if file not in files:
             missing += 1
             continue
-        run = RunParameters.from_row(row)
+        values = tuple(map(row.get, RUN_COLUMNS))
+        run = known.get(values) or known.setdefault(values, RunParameters(*values))
         out.append(Written(row["source"], row["method"], run, row.get("blend"), file, row["n_segments"], row["total_time"]))
     return out, missing
 
