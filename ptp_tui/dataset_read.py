@@ -132,21 +132,19 @@ def read_file(file: Path, *where: Any) -> list[Written]:
         raise PtpError(f"{file}: not a segments table (missing columns {', '.join(missing[:4])})")
     if frame.is_empty():
         raise PtpError(f"{file}: holds no segments")
-    return trajectories(file, frame)
+    return list(trajectories(file, frame))
 
 
-def trajectories(file: Path, frame: pl.DataFrame) -> list[Written]:
+def trajectories(file: Path, frame: pl.DataFrame) -> Iterator[Written]:
     """Each (source, method) of a segments file's `frame`, in the order written: its run's parameters (as its
-    first row records them) and its trajectory, rebuilt exactly."""
+    first row records them) and its trajectory, rebuilt exactly (one at a time: a caller may drop each)."""
     from ptp_tui.results import RunParameters, trajectory_from_segments
 
-    out = []
     for (source, method), group in frame.partition_by("source", "method", maintain_order=True, as_dict=True).items():
         first = group.row(0, named=True)
         traj = trajectory_from_segments(group)
-        out.append(Written(str(source), str(method), RunParameters.from_row(first), first.get("blend"), file,
-                           traj.n_segments, traj.total_time, traj))
-    return out
+        yield Written(str(source), str(method), RunParameters.from_row(first), first.get("blend"), file,
+                      traj.n_segments, traj.total_time, traj)
 
 
 def part_trajectories(
@@ -176,5 +174,5 @@ def recorded_robot(out_dir: Path, given: str | None, written: Written) -> Robot:
     if name is None:
         raise PtpError(f"{out_dir / 'segments.parquet'}: no robot is recorded for {written.source}; pass --robot")
     bot = load_robot(name)
-    changes = {k: getattr(run, k) for k in ("torque_margin", "accel_time") if getattr(run, k) is not None and given is None}
+    changes = {} if given else {k: getattr(run, k) for k in ("torque_margin", "accel_time") if getattr(run, k) is not None}
     return replace(bot, **changes) if changes else bot

@@ -87,7 +87,8 @@ def write_part(
             frames[paths[table]] = pl.concat([*rows, *fresh]).sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
-        runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: [r.flat() for r in p.rows] for s, p in planned.items()}}
+        runs = {s: state.runs[s] for s in kept if s in state.runs}
+        runs.update({s: [r.flat() for r in p.rows] for s, p in planned.items()})
         stored = json.dumps(dict(sorted(runs.items())), default=datetime.isoformat)
         own[paths["segments"]][RUNS_KEY] = stored
     write_all_atomic(frames, None, before_rename, own)

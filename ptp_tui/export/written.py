@@ -48,7 +48,8 @@ def _read_part(out_dir: Path, path: Path, robot: str | None, robots: dict[tuple,
     """The trajectories of one segments file, each named for its input (its batch name or file stem) and method."""
     batch = path.name != plan_paths(path.parent)["segments"].name  # a batch part holds many inputs
     return [
-        Written(f"{input_name(w.source) if batch else Path(w.source).stem}.{w.method}", w.source, w.method, w.trajectory, bot)
+        Written(f"{input_name(w.source) if batch else Path(w.source).stem}.{w.method}", w.source, w.method,
+                w.trajectory, bot)
         for w, bot in part_trajectories(out_dir, path, read_parquet(path), robot, robots)
     ]
 
