@@ -82,13 +82,27 @@ def segment_limits(
 
 def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLimits:
     """Per-segment limits from the model at every waypoint (one pinocchio call per waypoint)."""
+    acceleration = np.minimum(*end_accelerations(robot, waypoints, accel))
+    velocity = np.tile(velocity_limits(robot), (len(acceleration), 1))
+    return SegmentLimits(velocity, acceleration, acceleration / robot.accel_time)
+
+
+def half_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> tuple[SegmentLimits, SegmentLimits]:
+    """Per-segment limits of the accelerating half (from the start configuration) and of the braking half
+    (from the end), for `planner.plan_uneven`: each half's jerk limit is its own acceleration / accel_time."""
+    velocity = np.tile(velocity_limits(robot), (len(waypoints) - 1, 1))
+    return tuple(SegmentLimits(velocity, a, a / robot.accel_time)  # type: ignore[return-value]
+                 for a in end_accelerations(robot, np.ascontiguousarray(waypoints, float), accel))
+
+
+def end_accelerations(robot: Robot, waypoints: np.ndarray, accel: str) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment and joint, the acceleration limit for speeding up at its start and for braking at its end
+    (eq. 17 per joint in paper mode, the coupled path acceleration in coupled mode)."""
     gravity = dynamics.gravity(robot, waypoints)
     inertia = dynamics.inertia(robot, waypoints)
     at_points = paper_acceleration(robot, waypoints, gravity, inertia)
-    paper = np.minimum(at_points[:-1], at_points[1:])
-    velocity = np.tile(velocity_limits(robot), (len(paper), 1))
     if accel == "paper":
-        return SegmentLimits(velocity, paper, paper / robot.accel_time)
+        return at_points[:-1], at_points[1:]
     delta = np.diff(waypoints, axis=0)
     size = np.abs(delta).max(axis=1, initial=0.0)[:, None]
     u = np.divide(delta, size, out=np.zeros_like(delta), where=size > 0)
@@ -99,8 +113,8 @@ def dynamic_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> SegmentLi
     if not np.isfinite(path).all():
         k = int(np.argmin(np.isfinite(path[:, 0])))
         raise PtpError(f"robot {robot.name}: segment {k + 1} moves no inertia, so no acceleration limit follows from it")
-    acceleration = np.where(size > 0, path, paper)
-    return SegmentLimits(velocity, acceleration, acceleration / robot.accel_time)
+    moving = size > 0
+    return np.where(moving, start[:, None], at_points[:-1]), np.where(moving, end[:, None], at_points[1:])
 
 
 def velocity_limits(robot: Robot) -> np.ndarray:

@@ -11,14 +11,14 @@ every segment on the smallest limits of all joints.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any
 
 import numpy as np
 
 from ptp_tui.errors import PtpError
-from ptp_tui.profile import Profiles, evaluate, plan_profiles
+from ptp_tui.profile import Profiles, evaluate, plan_profiles, plan_uneven_profiles
 
 METHODS = ("proposed", "reference")
 # Inside these ranges no intermediate of the planner or of the profiles can overflow or underflow
@@ -239,6 +239,34 @@ def plan(
         delta = np.diff(waypoints, axis=0)
     check_domain(delta, planning, tuple(joint_names))
     return assemble(waypoints, tuple(joint_names), method, plan_segments(delta, planning))
+
+
+def plan_uneven(
+    waypoints: np.ndarray, speeding: SegmentLimits, braking: SegmentLimits, joint_names: tuple[str, ...],
+    method: str = "proposed",
+) -> Trajectory:
+    """`plan` with each segment's accelerating half under `speeding` and its braking half under `braking`.
+
+    Each half's scale factors come from its own limits; they scale one profile of the
+    max-displacement joint (`UnevenProfiles`), so every joint still moves on the straight
+    line. The trajectory's `limits` and `planned` are the larger of the two halves'.
+    """
+    check_method(method)
+    waypoints = check_waypoints(waypoints, joint_names)
+    names = tuple(joint_names)
+    halves = [lim.per_segment(len(waypoints) - 1, len(names)) for lim in (speeding, braking)]
+    halves = [h.smallest() for h in halves] if method == "reference" else halves
+    with np.errstate(over="ignore", invalid="ignore"):  # reported by check_domain instead
+        delta = np.diff(waypoints, axis=0)
+    for h in halves:
+        check_domain(delta, h, names)
+    first, second = (plan_segments(delta, h) for h in halves)
+    used = [x.planned.quantities() for x in (first, second)]
+    (v1, a1, j1), (v2, a2, j2) = ([x[:, 0] for x in u] for u in used)
+    profiles = plan_uneven_profiles(first.profiles.distance, np.minimum(v1, v2), (a1, j1), (a2, j2))
+    larger = [SegmentLimits(*map(np.maximum, x.quantities(), y.quantities())) for x, y in
+              ((first.limits, second.limits), (first.planned, second.planned))]
+    return assemble(waypoints, names, method, replace(first, limits=larger[0], planned=larger[1], profiles=profiles))
 
 
 @dataclass(frozen=True)

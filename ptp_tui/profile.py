@@ -59,7 +59,44 @@ class Profiles:
 
     def take(self, index: np.ndarray) -> Profiles:
         """The profiles at the given indices."""
-        return Profiles(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+        return type(self)(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+
+    def half(self, braking: np.ndarray) -> Profiles:
+        """The parameters of the half each entry is in (`braking` where in the second): both halves are alike."""
+        return self
+
+
+@dataclass(frozen=True)
+class UnevenProfiles(Profiles):
+    """Double-S profiles whose braking half has its own jerk and acceleration (`plan_uneven_profiles`).
+
+    The inherited fields describe the accelerating half; both halves share the peak velocity.
+    """
+
+    brake_jerk: np.ndarray
+    brake_t_jerk: np.ndarray
+    brake_t_acc: np.ndarray
+    brake_peak_acceleration: np.ndarray
+
+    @property
+    def duration(self) -> np.ndarray:
+        return self.t_acc + self.t_cruise + self.brake_t_acc
+
+    @property
+    def phase_durations(self) -> np.ndarray:
+        tj, btj = self.t_jerk, self.brake_t_jerk
+        return np.stack([tj, self.t_acc - 2.0 * tj, tj, self.t_cruise, btj, self.brake_t_acc - 2.0 * btj, btj], axis=1)
+
+    @property
+    def reaches_acceleration(self) -> np.ndarray:
+        """True where either half holds its acceleration limit for a while."""
+        return (self.t_acc - 2.0 * self.t_jerk > 0.0) | (self.brake_t_acc - 2.0 * self.brake_t_jerk > 0.0)
+
+    def half(self, braking: np.ndarray) -> Profiles:
+        first = (self.jerk, self.t_jerk, self.t_acc, self.peak_acceleration)
+        second = (self.brake_jerk, self.brake_t_jerk, self.brake_t_acc, self.brake_peak_acceleration)
+        j, tj, ta, acc = (np.where(braking, y, x) for x, y in zip(first, second))
+        return Profiles(self.distance, j, tj, ta, self.t_cruise, acc, self.peak_velocity)
 
 
 def plan_profiles(
@@ -123,15 +160,16 @@ def evaluate(p: Profiles, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
 
     `p` holds one profile per entry of t (use `Profiles.take` to repeat profiles);
     times outside [0, duration] are clamped, so the motion rests at both ends.
-    The deceleration half is the acceleration half mirrored, which makes the end
-    position exactly d and the end velocity exactly zero.
+    The deceleration half is the acceleration half mirrored (with its own jerk and
+    acceleration in `UnevenProfiles`), which makes the end position exactly d and the
+    end velocity exactly zero.
     """
     total = p.duration
     t = np.clip(np.asarray(t, float), 0.0, total)
     ta = p.t_acc
     decel = t > ta + p.t_cruise
     tau = np.where(decel, total - t, np.minimum(t, ta))
-    x, v, a, jerk = _rise(tau, p)
+    x, v, a, jerk = _rise(tau, p.half(decel))
     cruising = ~decel & (t > ta)
     x_cruise = 0.5 * p.peak_velocity * ta + p.peak_velocity * (t - ta)
     x = np.where(decel, np.abs(p.distance) - x, np.where(cruising, x_cruise, x))
@@ -140,3 +178,68 @@ def evaluate(p: Profiles, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     jerk = np.where(cruising, 0.0, jerk)
     sign = np.sign(p.distance)
     return sign * x, sign * v, sign * a, sign * jerk
+
+
+def plan_uneven_profiles(
+    distance: np.ndarray, v_max: np.ndarray, speeding: tuple[np.ndarray, np.ndarray], braking: tuple[np.ndarray, np.ndarray],
+) -> UnevenProfiles:
+    """Minimum-time rest-to-rest profiles accelerating under `speeding` = (a_max, j_max) and braking under `braking`.
+
+    Each half reaches the shared peak velocity w in time T(w) = a/j + w/a if w >= a^2/j (its
+    acceleration limit reached), else 2 sqrt(w/j); the distance is D(w) = w (T1 + T2) / 2. It
+    cruises at v_max if D(v_max) <= d, else w solves D(w) = d: in closed form when both halves
+    or neither reach their limit, by Newton's method (D is convex and rises) when one does.
+    """
+    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, float)) for x in (distance, v_max, *speeding, *braking)))
+    d, v, a1, j1, a2, j2 = arrays
+    if not all(np.all(x > 0) for x in arrays[1:]):
+        raise ValueError("profile limits must be positive")
+    dist = np.abs(d)
+    cruise = dist >= _reach_distance(v, a1, j1, a2, j2)
+    w = np.where(cruise, v, _peak_velocity(dist, a1, j1, a2, j2))
+    tj1, ta1 = _half_times(w, a1, j1)
+    tj2, ta2 = _half_times(w, a2, j2)
+    tv = np.where(cruise, np.maximum(dist / v - 0.5 * (ta1 + ta2), 0.0), 0.0)
+    return UnevenProfiles(d.copy(), j1.copy(), tj1, ta1, tv, np.minimum(a1, j1 * tj1), w,
+                          j2.copy(), tj2, ta2, np.minimum(a2, j2 * tj2))
+
+
+def _half_times(w: np.ndarray, a: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Jerk-phase and whole duration of a half that reaches velocity w from rest under (a, j)."""
+    full = w * j >= a * a
+    tj = np.where(full, a / j, np.sqrt(w / j))
+    return tj, np.where(full, tj + w / a, 2.0 * tj)
+
+
+def _reach_distance(w: np.ndarray, a1: np.ndarray, j1: np.ndarray, a2: np.ndarray, j2: np.ndarray) -> np.ndarray:
+    """D(w): the distance the two halves cover reaching velocity w and braking from it."""
+    return 0.5 * w * (_half_times(w, a1, j1)[1] + _half_times(w, a2, j2)[1])
+
+
+NEWTON = 60  # iterations at most; from above on a convex rising D they fall to the root without overshoot
+
+
+def _peak_velocity(d: np.ndarray, a1: np.ndarray, j1: np.ndarray, a2: np.ndarray, j2: np.ndarray) -> np.ndarray:
+    """The w with D(w) = d, for profiles that do not cruise."""
+    w1, w2 = a1 * a1 / j1, a2 * a2 / j2  # the velocities at which each half reaches its acceleration limit
+    low, high = np.minimum(w1, w2), np.maximum(w1, w2)
+    neither = (d / (1.0 / np.sqrt(j1) + 1.0 / np.sqrt(j2))) ** (2.0 / 3.0)
+    c2, c1 = 0.5 * (1.0 / a1 + 1.0 / a2), 0.5 * (a1 / j1 + a2 / j2)
+    both = 2.0 * d / (c1 + np.sqrt(c1 * c1 + 4.0 * c2 * d))
+    below, above = d <= _reach_distance(low, a1, j1, a2, j2), d >= _reach_distance(high, a1, j1, a2, j2)
+    one = ~below & ~above
+    return np.where(below, neither, np.where(above, both, _newton(d, high, a1, j1, a2, j2, one)))
+
+
+def _newton(d: np.ndarray, w: np.ndarray, a1: np.ndarray, j1: np.ndarray, a2: np.ndarray, j2: np.ndarray,
+            active: np.ndarray) -> np.ndarray:
+    """Newton's method on D(w) = d from w (above the root), where `active`; D'(w) = D(w) / w + w (T1' + T2') / 2."""
+    w = np.where(active, w, 1.0)
+    for _ in range(NEWTON):
+        slope = sum(np.where(w * j >= a * a, 1.0 / a, 1.0 / np.sqrt(w * j)) for a, j in ((a1, j1), (a2, j2)))
+        value = _reach_distance(w, a1, j1, a2, j2)
+        step = np.where(active, (value - d) / (value / w + 0.5 * w * slope), 0.0)
+        if not np.any(step > 0.0):
+            break
+        w = w - np.maximum(step, 0.0)
+    return w
