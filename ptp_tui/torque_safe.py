@@ -137,7 +137,7 @@ def _search(
     def passes(f: np.ndarray, active: np.ndarray) -> np.ndarray:
         return _passes(robot, traj, limits, _factors(f, way, active), rated, active)
 
-    f = _bisect(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
+    f = bisect_largest(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
     return _factors(f, way, failing)
 
 
@@ -176,11 +176,11 @@ def _raise_one(
     top = np.ones(traj.n_segments)
     at_top = slowed & passes(top, slowed)
     raised = factors.copy()
-    raised[:, i] = np.where(at_top, 1.0, _bisect(passes, factors[:, i], top, slowed & ~at_top, precision))
+    raised[:, i] = np.where(at_top, 1.0, bisect_largest(passes, factors[:, i], top, slowed & ~at_top, precision))
     return raised
 
 
-def _bisect(
+def bisect_largest(
     passes: Callable[[np.ndarray, np.ndarray], np.ndarray], low: np.ndarray, high: np.ndarray, active: np.ndarray,
     precision: float, smallest: float = 0.0,
 ) -> np.ndarray:

@@ -22,7 +22,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("core math", ("profile", "planner", "motion", "continuous")),
     ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "rnea", "limits", "waypoints",
                "robot_check", "robot_init")),
-    ("verify", ("verify", "torque_safe", "verify_text")),
+    ("verify", ("verify", "torque_safe", "torque_fastest", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "recheck", "consistency")),
     ("batch/export", ("batch", "export")),
     ("cli/tui", ("cli", "cli_errors", "__main__", "robot_cli", "export_commands", "tui")),
