@@ -27,8 +27,8 @@ from ptp_tui.errors import PtpError
 from ptp_tui.limits import half_limits
 from ptp_tui.planner import METHODS, SegmentLimits, Trajectory, plan_uneven
 from ptp_tui.robot import Robot
-from ptp_tui.torque_safe import CHUNK, PRECISION, bisect_largest
-from ptp_tui.verify import RATE, TOLERANCE, check_times, joint_torques
+from ptp_tui.torque_safe import PRECISION, bisect_largest, peak_use, segment_samples
+from ptp_tui.verify import RATE, TOLERANCE
 
 HIGHEST = 8.0  # largest factor tried on a half's margin-free bounds: their torque is at rest, at the segment's ends
 SMALLEST = 1e-2  # below this factor a part of a segment is declared impossible, as in torque_safe
@@ -122,17 +122,8 @@ def part_use(
 ) -> np.ndarray:
     """Per segment and part (`PARTS`), the largest |torque| / rated of any joint at the verification samples,
     (n_segments, 3); with `segments`, only theirs are computed (the others report 0)."""
-    t = check_times(traj, rates)
-    seg = traj.segment_at(t)
-    if segments is not None:
-        keep = np.isin(seg, segments)
-        t, seg = t[keep], seg[keep]
+    t, seg = segment_samples(traj, rates, segments)
     p = traj.profiles
     local = t - traj.start_times[seg]
     part = (local > p.t_acc[seg]).astype(int) + (local > p.t_acc[seg] + p.t_cruise[seg])
-    use = np.zeros((traj.n_segments, len(PARTS)))
-    for start in range(0, t.size, CHUNK):  # in chunks, as torque_safe.torque_use
-        rows = slice(start, start + CHUNK)
-        torque = np.abs(joint_torques(robot, traj.evaluate(t[rows]))) / rated
-        np.maximum.at(use, (seg[rows], part[rows]), torque.max(axis=1))
-    return use
+    return peak_use(robot, traj, rated, t, seg * len(PARTS) + part, traj.n_segments * len(PARTS)).reshape(-1, len(PARTS))

@@ -220,15 +220,26 @@ def torque_use(
     `rates` are the sample grids besides the per-phase samples (none: the search's quick estimate);
     with `segments`, only their samples are computed (the others report 0).
     """
+    t, seg = segment_samples(traj, rates, segments)
+    return peak_use(robot, traj, rated, t, seg, traj.n_segments)
+
+
+def segment_samples(traj: Any, rates: tuple[float, ...], segments: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Verification's sample times (`check_times` at `rates`) and the segment of each; only `segments`' if given."""
     t = check_times(traj, rates)
     seg = traj.segment_at(t)
-    if segments is not None:
-        keep = np.isin(seg, segments)
-        t, seg = t[keep], seg[keep]
-    use = np.zeros(traj.n_segments)
+    if segments is None:
+        return t, seg
+    keep = np.isin(seg, segments)
+    return t[keep], seg[keep]
+
+
+def peak_use(robot: Robot, traj: Any, rated: np.ndarray, t: np.ndarray, bins: np.ndarray, n_bins: int) -> np.ndarray:
+    """Per bin, the largest |torque| / rated torque of any joint at the times t that `bins` (ints < n_bins) puts in it."""
+    use = np.zeros(n_bins)
     for start in range(0, t.size, CHUNK):  # in chunks: a long motion's samples need not all be in memory at once
         part = slice(start, start + CHUNK)
-        np.maximum.at(use, seg[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
+        np.maximum.at(use, bins[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
     return use
 
 

@@ -18,7 +18,9 @@ take the margin (torque_margin 0) and then the jerk limit (accel_time 1 ms) away
 what each costs; what is left is the price of one constant acceleration bound per segment
 against TOPP-RA's bound that follows the configuration along the path. Per robot it also
 splits the worst segment's ratio into those three parts, and counts how many segments above
-1.10 torque_safe slowed (the others run at their planning limits, untouched).
+1.10 torque_safe slowed (the others run at their planning limits, untouched). The "fastest"
+rows plan the same lines with torque_fastest.torque_fastest (uneven profiles fitted up to
+rated torque, no margin held back), as bundled and with accel_time 1 ms.
 
     python tests/benchmarks/bench_toppra.py [--segments 100] [--grid 1000] [--robots ur5e,puma560,...] [--json PATH]
 """
@@ -39,6 +41,7 @@ from benchlib import ROOT, UR5E_HIGH, UR5E_LOW, report
 from ptp_tui.limits import segment_limits, velocity_limits
 from ptp_tui.planner import plan
 from ptp_tui.robot import Robot, load_robot
+from ptp_tui.torque_fastest import torque_fastest
 from ptp_tui.torque_safe import torque_safe
 
 SEED = 5
@@ -91,12 +94,16 @@ def toppra_time(robot: Robot, q0: np.ndarray, q1: np.ndarray, grid: int) -> floa
     return float(np.sum(2.0 * np.diff(s) / (sd[:-1] + sd[1:])))
 
 
-def ptp_times(robot: Robot, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """Per segment, ptp_tui's torque-safe proposed duration with coupled limits and whether torque_safe slowed it;
-    and the seconds it took."""
+def ptp_times(robot: Robot, waypoints: np.ndarray, fastest: bool) -> tuple[np.ndarray, np.ndarray, float]:
+    """Per segment, ptp_tui's torque-safe (or torque_fastest) proposed duration with coupled limits and whether
+    torque_safe slowed it (torque_fastest: whether it planned below the margin-free bounds); and the seconds it took."""
     start = time.perf_counter()
     limits = segment_limits(robot, waypoints, None, "coupled")
-    safe = torque_safe(robot, plan(waypoints, limits, robot.joint_names, "proposed"), limits)
+    base = plan(waypoints, limits, robot.joint_names, "proposed")
+    if fastest:
+        fast = torque_fastest(robot, base, "coupled")
+        return fast.trajectory.durations, (fast.factors < 1.0).any(axis=1), time.perf_counter() - start
+    safe = torque_safe(robot, base, limits)
     slowed = np.isin(np.arange(len(waypoints) - 1), safe.slowed)
     return safe.trajectory.durations, slowed, time.perf_counter() - start
 
@@ -127,13 +134,15 @@ def robot_rows(name: str, segments: int, grid: int) -> tuple[list[dict], dict]:
     few = min(10, segments)
     coarse = np.array([toppra_time(robot, waypoints[k], waypoints[k + 1], grid // 4) for k in range(few)])
     variants = {
-        "as bundled": robot,
-        "margin 0": dataclasses.replace(robot, torque_margin=0.0),
-        "margin 0, accel_time 1 ms": dataclasses.replace(robot, torque_margin=0.0, accel_time=1e-3),
+        "as bundled": (robot, False),
+        "margin 0": (dataclasses.replace(robot, torque_margin=0.0), False),
+        "margin 0, accel_time 1 ms": (dataclasses.replace(robot, torque_margin=0.0, accel_time=1e-3), False),
+        "fastest": (robot, True),
+        "fastest, accel_time 1 ms": (dataclasses.replace(robot, accel_time=1e-3), True),
     }
     rows, ratios = [], []
-    for label, bot in variants.items():
-        ours, slowed, seconds = ptp_times(bot, waypoints)
+    for label, (bot, fastest) in variants.items():
+        ours, slowed, seconds = ptp_times(bot, waypoints, fastest)
         r = ours / bound
         over = r > GOAL
         ratios.append(r)
@@ -142,7 +151,9 @@ def robot_rows(name: str, segments: int, grid: int) -> tuple[list[dict], dict]:
                      "ratio_median": float(np.median(r)), "ratio_min": float(r.min()), "ratio_max": float(r.max()),
                      "slowed": int(slowed.sum()), "over_goal": int(over.sum()), "over_goal_slowed": int((over & slowed).sum()),
                      "ptp_tui_plan_s": seconds, "toppra_plan_s": toppra_seconds})
-    return rows, {"convergence": float(np.max(np.abs(coarse / bound[:few] - 1.0))), "worst": worst_split(*ratios)}
+    worst = {"segment": int(np.argmax(ratios[3])) + 1, "ratio": float(ratios[3].max())}
+    return rows, {"convergence": float(np.max(np.abs(coarse / bound[:few] - 1.0))), "worst": worst_split(*ratios[:3]),
+                  "worst_fastest": worst}
 
 
 def worst_split(bundled: np.ndarray, no_margin: np.ndarray, no_jerk: np.ndarray) -> dict:
@@ -159,18 +170,20 @@ def main() -> None:
     parser.add_argument("--robots", default=",".join(ROBOTS), help="comma-separated, out of " + ", ".join(ROBOTS))
     parser.add_argument("--json", help="write the table here (default: results/toppra.json)")
     args = parser.parse_args()
-    rows, convergence, worst = [], {}, {}
+    rows, convergence, worst, fastest = [], {}, {}, {}
     for name in args.robots.split(","):
         found, about = robot_rows(name, args.segments, args.grid)
         rows += found
-        convergence[name], worst[name] = about["convergence"], about["worst"]
+        convergence[name], worst[name], fastest[name] = about["convergence"], about["worst"], about["worst_fastest"]
     columns = {"robot": "", "ptp_tui": "", "segments": "d", "ptp_tui_total_s": ".3f", "toppra_total_s": ".3f",
                "ratio_total": ".3f", "ratio_median": ".3f", "ratio_min": ".3f", "ratio_max": ".3f", "slowed": "d",
                "over_goal": "d", "over_goal_slowed": "d", "ptp_tui_plan_s": ".2f", "toppra_plan_s": ".2f"}
     print("worst segment as bundled: ratio = margin x jerk limit x rest")
     for name, w in worst.items():
         print(f"  {name}: segment {w['segment']}: {w['ratio']:.3f} = {w['margin']:.3f} x {w['jerk_limit']:.3f} x {w['rest']:.3f}")
-    extra = {"seed": SEED, "grid": args.grid, "goal": GOAL, "toppra_grid_convergence": convergence, "worst_segment": worst}
+    print("worst segment of torque_fastest: " + ", ".join(f"{n} {w['segment']} ({w['ratio']:.3f})" for n, w in fastest.items()))
+    extra = {"seed": SEED, "grid": args.grid, "goal": GOAL, "toppra_grid_convergence": convergence, "worst_segment": worst,
+             "worst_segment_fastest": fastest}
     report("toppra", "Torque-limited straight segments: ptp_tui (jerk-limited, torque-safe) / "
            "TOPP-RA (time-optimal, no jerk limit: a lower bound)", rows, columns, extra, args.json)
 
