@@ -32,7 +32,7 @@ from ptp_tui.verify import RATE, TOLERANCE
 
 HIGHEST = 8.0  # largest factor tried on a half's margin-free bounds: their torque is at rest, at the segment's ends
 SMALLEST = 1e-2  # below this factor a part of a segment is declared impossible, as in torque_safe
-ROUNDS = 3  # rounds of fitting the three factors one after the other
+ROUNDS = 4  # rounds at most of fitting the three factors one after the other
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail between samples
 PARTS = ("accelerating", "cruising", "braking")
 FITS = ((1, 0), (2, 2), (0, 1))  # (factor, part it is fitted to): speeding bounds, braking bounds, velocity
@@ -64,9 +64,11 @@ def torque_fastest(
     fit = _Fit(robot, traj, up, down, rated)
     factors = np.ones((traj.n_segments, 3))
     moving = traj.max_joint >= 0
-    for _ in range(ROUNDS):
+    for _ in range(ROUNDS):  # until a round leaves every part within rated torque (the second, as a rule)
         for i, part in FITS:
             factors = fit.raise_factor(factors, i, part, moving, precision)
+        if np.all(part_use(robot, fit.plan(factors), rated, ()) <= 1.0 + TOLERANCE):
+            break
     for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
         result = fit.plan(factors)
         still = part_use(robot, result, rated, (RATE, rate)).max(axis=1) > 1.0 + TOLERANCE
@@ -122,6 +124,8 @@ def part_use(
 ) -> np.ndarray:
     """Per segment and part (`PARTS`), the largest |torque| / rated of any joint at the verification samples,
     (n_segments, 3); with `segments`, only theirs are computed (the others report 0)."""
+    if not traj.n_segments:
+        return np.zeros((0, len(PARTS)))
     t, seg = segment_samples(traj, rates, segments)
     p = traj.profiles
     local = t - traj.start_times[seg]

@@ -106,3 +106,13 @@ def test_the_papers_table6_keeps_its_bits(paper6, table6, method, total, digest)
     s = traj.evaluate(traj.sample_times(1000.0))
     found = hashlib.sha256(b"".join(x.tobytes() for x in (s.q, s.qd, s.qdd, s.qddd, traj.durations))).hexdigest()
     assert traj.total_time.hex() == total and found[:16] == digest
+
+
+def test_standing_still_and_no_segment_are_left_at_rest(robots):
+    robot = robots["ur5e"]
+    home = np.array([0.0, -1.5, 0.0, -1.5, 0.0, 0.0])
+    for points in (home[None], np.array([home, home, home + 0.5])):
+        result = fastest(robot, points)
+        assert len(result.trajectory.durations) == len(points) - 1
+        assert np.all(result.trajectory.durations[: len(points) - 2] == 0.0)
+        np.testing.assert_array_equal(result.trajectory.evaluate(result.trajectory.waypoint_times).q, points)
