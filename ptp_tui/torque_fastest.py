@@ -55,9 +55,9 @@ def torque_fastest(
 ) -> FastestPlan:
     """`traj`'s waypoints planned as fast as rated torque allows along the whole verified motion, jerk-limited."""
     if not robot.has_dynamics or any(j.rated_torque is None for j in robot.joints):
-        raise PtpError(f"robot {robot.name}: --torque-safe needs a dynamic model (a URDF) and rated torques")
+        raise PtpError(f"robot {robot.name}: planning up to rated torque needs a dynamic model (a URDF) and rated torques")
     if traj.method not in METHODS:
-        raise PtpError(f"--torque-safe re-plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
+        raise PtpError(f"torque_fastest plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
     free = dataclasses.replace(robot, torque_margin=0.0)
     up, down = half_limits(free, traj.waypoints, accel)
     rated = np.array([j.rated_torque for j in robot.joints])
@@ -112,8 +112,9 @@ class _Fit:
         found = bisect_largest(passes, np.zeros(len(factors)), top, active & ~at_top, precision, SMALLEST)
         if (active & ~at_top & (found == 0.0)).any():
             k = int(np.flatnonzero(active & ~at_top & (found == 0.0))[0])
-            raise PtpError(f"segment {k + 1}: its {PARTS[part]} part exceeds rated torque even "
-                           f"{1 / SMALLEST:.0f} times slower (gravity and friction alone); move the waypoints or check the drive sheet")
+            bound = "velocity limit" if i == 0 else "margin-free acceleration bound"
+            raise PtpError(f"segment {k + 1}: its {PARTS[part]} part exceeds rated torque even at {SMALLEST:.0%} of its "
+                           f"{bound} (gravity and friction alone); move the waypoints or check the drive sheet")
         raised = factors.copy()
         raised[:, i] = np.where(at_top, top, np.where(active, found, factors[:, i]))
         return raised

@@ -5,12 +5,15 @@ keep their bits."""
 from __future__ import annotations
 
 import hashlib
+from dataclasses import replace
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from helpers import ROBOTS as FIXTURES
 
 from ptp_tui.errors import PtpError
 from ptp_tui.limits import segment_limits, tabulated_limits, velocity_limits
@@ -94,6 +97,18 @@ def test_robots_without_dynamics_are_refused(paper6, table6):
     traj = plan(table6, tabulated_limits(paper6, "C", len(table6) - 1), paper6.joint_names)
     with pytest.raises(PtpError, match="dynamic model"):
         torque_fastest(paper6, traj)
+
+
+def test_a_segment_beyond_rated_torque_on_the_way_is_an_error():
+    """Through the horizontal, where gravity peaks, from two raised configurations that rated torque holds."""
+    robot = load_robot(FIXTURES / "planar2")
+    data = robot.model.createData()
+    ends = np.array([[1.2, 0.0], [-1.2, 0.0]])
+    rated = 0.9 * abs(pin.computeGeneralizedGravity(robot.model, data, np.zeros(2))[0])
+    weak = replace(robot, joints=(replace(robot.joints[0], rated_torque=rated), *robot.joints[1:]))
+    traj = plan(ends, segment_limits(weak, ends), weak.joint_names)
+    with pytest.raises(PtpError, match=r"^segment 1: its (accelerating|cruising|braking) part exceeds rated torque even at 1%"):
+        torque_fastest(weak, traj)
 
 
 @pytest.mark.parametrize("method,total,digest", [
