@@ -21,7 +21,7 @@ from ptp_tui.planner import plan
 from ptp_tui.robot import load_robot
 from ptp_tui.torque_fastest import torque_fastest
 from ptp_tui.torque_safe import torque_safe
-from ptp_tui.verify import check_times
+from ptp_tui.verify import check_times, verify
 from test_torque_safe import EXAMPLES, rnea_torques, waypoints
 
 ROBOTS = ("puma560", "ur5e")
@@ -79,6 +79,10 @@ def test_deterministic_and_never_slower_than_torque_safe(robots):
     np.testing.assert_array_equal(first.factors, again.factors)
     assert np.all(first.trajectory.durations <= torque_safe(robot, base, limits).trajectory.durations)
     assert first.time_before == base.total_time
+    # verification's every check (continuity, waypoints, torque, velocity) passes against the bounds it planned
+    planned = first.trajectory.limits
+    assert np.all(planned.velocity <= velocity_limits(robot))
+    assert verify(first.trajectory, robot, planned).ok
 
 
 def test_uses_the_margin_and_the_braking_torque(robots):
