@@ -28,13 +28,15 @@ from ptp_tui.limits import half_limits
 from ptp_tui.planner import METHODS, SegmentLimits, Trajectory, plan_uneven
 from ptp_tui.robot import Robot
 from ptp_tui.torque_safe import PRECISION, bisect_largest, peak_use, segment_samples
-from ptp_tui.verify import RATE, TOLERANCE
+from ptp_tui.verify import PER_PHASE, RATE, TOLERANCE
 
 HIGHEST = 8.0  # largest factor tried on a half's margin-free bounds: their torque is at rest, at the segment's ends
 SMALLEST = 1e-2  # below this factor a part of a segment is declared impossible, as in torque_safe
 ROUNDS = 4  # rounds at most of fitting the three factors one after the other
 CONFIRMS = 20  # rounds of confirming the whole result and nudging segments that fail between samples
 PARTS = ("accelerating", "cruising", "braking")
+SEARCH_PER_PHASE = 8  # samples inside every phase while fitting (verification's 32 confirm the result): the same
+# times to 4 digits on bench_toppra's 400 moves, in half the CPU
 FITS = ((1, 0), (2, 2), (0, 1))  # (factor, part it is fitted to): speeding bounds, braking bounds, velocity
 
 
@@ -67,7 +69,7 @@ def torque_fastest(
     for _ in range(ROUNDS):  # until a round leaves every part within rated torque (the second, as a rule)
         for i, part in FITS:
             factors = fit.raise_factor(factors, i, part, moving, precision)
-        if np.all(part_use(robot, fit.plan(factors), rated, ()) <= 1.0 + TOLERANCE):
+        if np.all(part_use(robot, fit.plan(factors), rated, (), None, SEARCH_PER_PHASE) <= 1.0 + TOLERANCE):
             break
     for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
         result = fit.plan(factors)
@@ -106,7 +108,8 @@ class _Fit:
         def passes(x: np.ndarray, todo: np.ndarray) -> np.ndarray:
             trial = factors.copy()
             trial[:, i] = np.where(todo, x, factors[:, i])
-            return part_use(self.robot, self.plan(trial), self.rated, (), np.flatnonzero(todo))[:, part] <= 1.0 + TOLERANCE
+            use = part_use(self.robot, self.plan(trial), self.rated, (), np.flatnonzero(todo), SEARCH_PER_PHASE)
+            return use[:, part] <= 1.0 + TOLERANCE
 
         at_top = active & passes(top, active)
         found = bisect_largest(passes, np.zeros(len(factors)), top, active & ~at_top, precision, SMALLEST)
@@ -122,12 +125,13 @@ class _Fit:
 
 def part_use(
     robot: Robot, traj: Trajectory, rated: np.ndarray, rates: tuple[float, ...] = (RATE,), segments: np.ndarray | None = None,
+    per_phase: int = PER_PHASE,
 ) -> np.ndarray:
-    """Per segment and part (`PARTS`), the largest |torque| / rated of any joint at the verification samples,
-    (n_segments, 3); with `segments`, only theirs are computed (the others report 0)."""
+    """Per segment and part (`PARTS`), the largest |torque| / rated of any joint at the verification samples
+    (`per_phase` inside every phase), (n_segments, 3); with `segments`, only theirs are computed (the others 0)."""
     if not traj.n_segments:
         return np.zeros((0, len(PARTS)))
-    t, seg = segment_samples(traj, rates, segments)
+    t, seg = segment_samples(traj, rates, segments, per_phase)
     p = traj.profiles
     local = t - traj.start_times[seg]
     part = (local > p.t_acc[seg]).astype(int) + (local > p.t_acc[seg] + p.t_cruise[seg])

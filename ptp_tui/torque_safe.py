@@ -28,7 +28,7 @@ from ptp_tui.limits import segment_limits
 from ptp_tui.planner import METHODS, SegmentLimits, State, Trajectory, plan
 from ptp_tui.robot import Robot
 from ptp_tui.summaries import SlowedSegment, TorqueSafeSummary
-from ptp_tui.verify import EDGE, RATE, TOLERANCE, check_times, joint_torques
+from ptp_tui.verify import EDGE, PER_PHASE, RATE, TOLERANCE, check_times, joint_torques
 
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
@@ -224,9 +224,11 @@ def torque_use(
     return peak_use(robot, traj, rated, t, seg, traj.n_segments)
 
 
-def segment_samples(traj: Any, rates: tuple[float, ...], segments: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+def segment_samples(
+    traj: Any, rates: tuple[float, ...], segments: np.ndarray | None, per_phase: int = PER_PHASE
+) -> tuple[np.ndarray, np.ndarray]:
     """Verification's sample times (`check_times` at `rates`) and the segment of each; only `segments`' if given."""
-    t = check_times(traj, rates)
+    t = check_times(traj, rates, per_phase)
     seg = traj.segment_at(t)
     if segments is None:
         return t, seg
