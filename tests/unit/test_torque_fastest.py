@@ -16,7 +16,7 @@ from hypothesis.extra.numpy import arrays
 from helpers import ROBOTS as FIXTURES
 
 from ptp_tui.errors import PtpError
-from ptp_tui.limits import segment_limits, tabulated_limits, velocity_limits
+from ptp_tui.limits import half_limits, segment_limits, tabulated_limits, velocity_limits
 from ptp_tui.planner import plan
 from ptp_tui.robot import load_robot
 from ptp_tui.torque_fastest import torque_fastest
@@ -135,3 +135,15 @@ def test_standing_still_and_no_segment_are_left_at_rest(robots):
         assert len(result.trajectory.durations) == len(points) - 1
         assert np.all(result.trajectory.durations[: len(points) - 2] == 0.0)
         np.testing.assert_array_equal(result.trajectory.evaluate(result.trajectory.waypoint_times).q, points)
+
+
+@pytest.mark.parametrize("accel", ["paper", "coupled"])
+def test_the_halves_bounds_are_the_two_ends_of_the_papers_limits(robots, accel):
+    """limits.half_limits: the smaller of the two halves' bounds is segment_limits' bound, bit for bit."""
+    robot = robots["puma560"]
+    points = waypoints(robot, np.random.default_rng(8).uniform(0, 1, (9, 6)))
+    up, down = half_limits(robot, points, accel)
+    paper = segment_limits(robot, points, None, accel)
+    np.testing.assert_array_equal(np.minimum(up.acceleration, down.acceleration), paper.acceleration)
+    np.testing.assert_array_equal(up.velocity, paper.velocity)
+    np.testing.assert_array_equal(up.jerk, up.acceleration / robot.accel_time)
