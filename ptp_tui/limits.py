@@ -91,8 +91,8 @@ def half_limits(robot: Robot, waypoints: np.ndarray, accel: str) -> tuple[Segmen
     """Per-segment limits of the accelerating half (from the start configuration) and of the braking half
     (from the end), for `planner.plan_uneven`: each half's jerk limit is its own acceleration / accel_time."""
     velocity = np.tile(velocity_limits(robot), (len(waypoints) - 1, 1))
-    return tuple(SegmentLimits(velocity, a, a / robot.accel_time)  # type: ignore[return-value]
-                 for a in end_accelerations(robot, np.ascontiguousarray(waypoints, float), accel))
+    start, end = end_accelerations(robot, np.ascontiguousarray(waypoints, float), accel)
+    return SegmentLimits(velocity, start, start / robot.accel_time), SegmentLimits(velocity, end, end / robot.accel_time)
 
 
 def end_accelerations(robot: Robot, waypoints: np.ndarray, accel: str) -> tuple[np.ndarray, np.ndarray]:

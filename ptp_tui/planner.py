@@ -261,8 +261,8 @@ def plan_uneven(
     for h in halves:
         check_domain(delta, h, names)
     first, second = (plan_segments(delta, h) for h in halves)
-    used = [x.planned.quantities() for x in (first, second)]
-    (v1, a1, j1), (v2, a2, j2) = ([x[:, 0] for x in u] for u in used)
+    v1, a1, j1 = (x[:, 0] for x in first.planned.quantities())
+    v2, a2, j2 = (x[:, 0] for x in second.planned.quantities())
     profiles = plan_uneven_profiles(first.profiles.distance, np.minimum(v1, v2), (a1, j1), (a2, j2))
     larger = [SegmentLimits(*map(np.maximum, x.quantities(), y.quantities())) for x, y in
               ((first.limits, second.limits), (first.planned, second.planned))]

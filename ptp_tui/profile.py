@@ -93,6 +93,7 @@ class UnevenProfiles(Profiles):
         return (self.t_acc - 2.0 * self.t_jerk > 0.0) | (self.brake_t_acc - 2.0 * self.brake_t_jerk > 0.0)
 
     def half(self, braking: np.ndarray) -> Profiles:
+        """Per entry, the braking half's jerk, times and acceleration where `braking`, else the accelerating half's."""
         first = (self.jerk, self.t_jerk, self.t_acc, self.peak_acceleration)
         second = (self.brake_jerk, self.brake_t_jerk, self.brake_t_acc, self.brake_peak_acceleration)
         j, tj, ta, acc = (np.where(braking, y, x) for x, y in zip(first, second))
