@@ -28,7 +28,7 @@ from ptp_tui.limits import segment_limits
 from ptp_tui.planner import METHODS, SegmentLimits, State, Trajectory, plan
 from ptp_tui.robot import Robot
 from ptp_tui.summaries import SlowedSegment, TorqueSafeSummary
-from ptp_tui.verify import EDGE, RATE, TOLERANCE, check_times, joint_torques
+from ptp_tui.verify import EDGE, PER_PHASE, RATE, TOLERANCE, check_times, joint_torques
 
 PRECISION = 1e-3  # relative width of the bracket on each segment's time scale
 SMALLEST = 1e-2  # below this time scale (100 times slower) a segment is declared impossible
@@ -137,7 +137,7 @@ def _search(
     def passes(f: np.ndarray, active: np.ndarray) -> np.ndarray:
         return _passes(robot, traj, limits, _factors(f, way, active), rated, active)
 
-    f = _bisect(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
+    f = bisect_largest(passes, np.zeros(traj.n_segments), np.ones(traj.n_segments), failing, precision, SMALLEST)
     return _factors(f, way, failing)
 
 
@@ -176,11 +176,11 @@ def _raise_one(
     top = np.ones(traj.n_segments)
     at_top = slowed & passes(top, slowed)
     raised = factors.copy()
-    raised[:, i] = np.where(at_top, 1.0, _bisect(passes, factors[:, i], top, slowed & ~at_top, precision))
+    raised[:, i] = np.where(at_top, 1.0, bisect_largest(passes, factors[:, i], top, slowed & ~at_top, precision))
     return raised
 
 
-def _bisect(
+def bisect_largest(
     passes: Callable[[np.ndarray, np.ndarray], np.ndarray], low: np.ndarray, high: np.ndarray, active: np.ndarray,
     precision: float, smallest: float = 0.0,
 ) -> np.ndarray:
@@ -220,15 +220,28 @@ def torque_use(
     `rates` are the sample grids besides the per-phase samples (none: the search's quick estimate);
     with `segments`, only their samples are computed (the others report 0).
     """
-    t = check_times(traj, rates)
+    t, seg = segment_samples(traj, rates, segments)
+    return peak_use(robot, traj, rated, t, seg, traj.n_segments)
+
+
+def segment_samples(
+    traj: Any, rates: tuple[float, ...], segments: np.ndarray | None, per_phase: int = PER_PHASE
+) -> tuple[np.ndarray, np.ndarray]:
+    """Verification's sample times (`check_times` at `rates`) and the segment of each; only `segments`' if given."""
+    t = check_times(traj, rates, per_phase)
     seg = traj.segment_at(t)
-    if segments is not None:
-        keep = np.isin(seg, segments)
-        t, seg = t[keep], seg[keep]
-    use = np.zeros(traj.n_segments)
+    if segments is None:
+        return t, seg
+    keep = np.isin(seg, segments)
+    return t[keep], seg[keep]
+
+
+def peak_use(robot: Robot, traj: Any, rated: np.ndarray, t: np.ndarray, bins: np.ndarray, n_bins: int) -> np.ndarray:
+    """Per bin, the largest |torque| / rated torque of any joint at the times t that `bins` (ints < n_bins) puts in it."""
+    use = np.zeros(n_bins)
     for start in range(0, t.size, CHUNK):  # in chunks: a long motion's samples need not all be in memory at once
         part = slice(start, start + CHUNK)
-        np.maximum.at(use, seg[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
+        np.maximum.at(use, bins[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
     return use
 
 
