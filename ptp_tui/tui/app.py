@@ -12,11 +12,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from textual import work
+from textual import events, work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
-from textual.lazy import Lazy
 from textual.message import Message
 from textual.reactive import reactive
 from textual.widgets import DataTable, Header, TabbedContent, TabPane
@@ -25,6 +24,7 @@ from ptp_tui.api import METHODS
 from ptp_tui.errors import PtpError
 from ptp_tui.tui.bars import ContextLine, KeyFooter
 from ptp_tui.tui.browse import RunsTable, SegmentsTable
+from ptp_tui.tui.collector import QUIET, IdleCollector
 from ptp_tui.tui.compare import CompareTable
 from ptp_tui.tui.joints import JointsTable
 from ptp_tui.tui.offload import offload
@@ -119,6 +119,7 @@ class PtpApp(App[None]):
         self.verifying: Run | None = None  # the run a worker verifies now
         self.comparing: Run | None = None  # the run a worker compares now
         self.stale = False  # a sync of the views is scheduled
+        self.collector = IdleCollector()  # collects garbage while the user pauses
 
     @property
     def run_now(self) -> Run:
@@ -133,17 +134,11 @@ class PtpApp(App[None]):
                     with Vertical(id="browse-tables"):
                         yield RunsTable()
                         yield SegmentsTable()
-                    yield Lazy(JointsTable(id="browse-joints", classes="wide-only"))
-                yield Lazy(TrajectoryPlot(id="browse-plot", classes="wide-only"))
-            # what the first screen does not show is mounted just after it
-            with TabPane("2 Joints", id="joints-view"):
-                yield Lazy(JointsTable(id="joints"))
-            with TabPane("3 Plot", id="plot-view"):
-                yield Lazy(TrajectoryPlot(id="plot"))
-            with TabPane("4 Compare", id="compare-view"):
-                yield Lazy(CompareTable())
-            with TabPane("5 What-if", id="whatif-view"):
-                yield Lazy(WhatIfPanel())
+            # the views the first screen does not show are mounted just after it (`warm_up`)
+            yield TabPane("2 Joints", id="joints-view")
+            yield TabPane("3 Plot", id="plot-view")
+            yield TabPane("4 Compare", id="compare-view")
+            yield TabPane("5 What-if", id="whatif-view")
         yield KeyFooter()
 
     def on_mount(self) -> None:
@@ -153,6 +148,27 @@ class PtpApp(App[None]):
             self.notify(note, title="could not read", severity="warning", timeout=10)
         self.query_one(RunsTable).focus()
         self.start_pending()
+        self.call_after_refresh(self.warm_up)
+        self.set_interval(QUIET, self.collector.tick)
+
+    @work(group="warm-up", description="mount and draw the views not on the first screen")
+    async def warm_up(self) -> None:
+        """Mount the views the first screen does not show, one at a time (a key is answered in between), draw
+        what they will show first."""
+        later = (
+            ("#browse-top", JointsTable(id="browse-joints", classes="wide-only")),
+            ("#browse", TrajectoryPlot(id="browse-plot", classes="wide-only")),
+            ("#joints-view", JointsTable(id="joints")), ("#plot-view", TrajectoryPlot(id="plot")),
+            ("#compare-view", CompareTable()), ("#whatif-view", WhatIfPanel()),
+        )
+        for parent, view in later:
+            await self.query_one(parent).mount(view)
+        self.collector.tick()  # freezes the heap as it is now
+
+    async def on_event(self, event: events.Event) -> None:
+        if isinstance(event, events.InputEvent):
+            self.collector.touch()  # no collection while keys come
+        await super().on_event(event)
 
     # -- the state, and the views following it ----------------------------------------------
 
@@ -189,8 +205,8 @@ class PtpApp(App[None]):
         compared = self.compared[1] if self.compared and self.compared[0] is run else None
         chosen = Chosen(run, self.segment, self.quantity, self.joint, self.zoom, run.is_checked, compared,
                         tuple(self.doing.values()))
-        for view in self.screen_stack[0].walk_children():  # the lazy views appear after the first screen
-            if isinstance(view, View):
+        for view in self.screen_stack[0].walk_children():  # the later views are mounted after the first screen
+            if isinstance(view, View) and view.is_mounted:
                 view.sync(chosen)
         if not run.is_checked and self.verifying is not run:
             self.verifying = run

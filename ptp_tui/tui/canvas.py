@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Hashable
 
 from textual.app import RenderResult
+from textual.content import Content
 from textual_plotext import PlotextPlot
 
 
@@ -24,7 +25,9 @@ class Curves(PlotextPlot):
         self.refresh()
 
     def render(self) -> RenderResult:
+        if not self.figure:  # laid out but not drawn yet (its size sets the drawing): plotext would build an empty one
+            return ""
         key = (self.figure, self.size, self.app.theme)
         if self.built is None or self.built[0] != key:
-            self.built = (key, super().render())
+            self.built = (key, Content.from_rich_text(super().render()))  # converted once, not at every repaint
         return self.built[1]
