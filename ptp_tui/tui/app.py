@@ -8,6 +8,7 @@ run in workers (child processes) that post their results as messages; the sessio
 
 from __future__ import annotations
 
+import asyncio
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -18,13 +19,13 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.message import Message
 from textual.reactive import reactive
-from textual.widgets import DataTable, Header, TabbedContent, TabPane
+from textual.widgets import ContentSwitcher, DataTable, Header, TabbedContent, TabPane
 
 from ptp_tui.api import METHODS
 from ptp_tui.errors import PtpError
 from ptp_tui.tui.bars import ContextLine, KeyFooter
 from ptp_tui.tui.browse import RunsTable, SegmentsTable
-from ptp_tui.tui.collector import QUIET, IdleCollector
+from ptp_tui.tui.collector import TICK, IdleCollector
 from ptp_tui.tui.compare import CompareTable
 from ptp_tui.tui.joints import JointsTable
 from ptp_tui.tui.offload import offload
@@ -33,7 +34,7 @@ from ptp_tui.tui.screens import HelpScreen, PathPrompt
 from ptp_tui.tui.session import Run, Session, replan
 from ptp_tui.tui.tables import PagedTable, short_source
 from ptp_tui.tui.view import Chosen, View
-from ptp_tui.tui.whatif import WhatIfPanel
+from ptp_tui.tui.whatif import WhatIfPanel, WhatIfTable
 
 VIEWS = ("browse", "joints-view", "plot-view", "compare-view", "whatif-view")
 FOCUS = {"browse": "#segments", "joints-view": "#joints", "plot-view": "#plot", "compare-view": "#compare"}
@@ -149,12 +150,12 @@ class PtpApp(App[None]):
         self.query_one(RunsTable).focus()
         self.start_pending()
         self.call_after_refresh(self.warm_up)
-        self.set_interval(QUIET, self.collector.tick)
+        self.set_interval(TICK, self.collector.tick)
 
     @work(group="warm-up", description="mount and draw the views not on the first screen")
     async def warm_up(self) -> None:
-        """Mount the views the first screen does not show, one at a time (a key is answered in between), draw
-        what they will show first."""
+        """Mount the views the first screen does not show and draw what they will show first (the Joints, Plot
+        and What-if views, the costliest first appearances), one at a time: a key is answered in between."""
         later = (
             ("#browse-top", JointsTable(id="browse-joints", classes="wide-only")),
             ("#browse", TrajectoryPlot(id="browse-plot", classes="wide-only")),
@@ -163,6 +164,12 @@ class PtpApp(App[None]):
         )
         for parent, view in later:
             await self.query_one(parent).mount(view)
+        plot = self.query_one("#plot", TrajectoryPlot)
+        plot.expect(self.query_one(ContentSwitcher).size)  # the size every view's pane gets
+        for view in (plot, self.query_one(WhatIfPanel), self.query_one(WhatIfTable), self.query_one("#joints", View)):
+            if self.readable(self.run_now):  # a key may have chosen another run meanwhile
+                view.prepare(self.chosen())
+            await asyncio.sleep(0)  # a key waiting is answered
         self.collector.tick()  # freezes the heap as it is now
 
     async def on_event(self, event: events.Event) -> None:
@@ -202,9 +209,8 @@ class PtpApp(App[None]):
             return
         self.sub_title = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else ""
         comparing = self.query_one(TabbedContent).active == "compare-view"
-        compared = self.compared[1] if self.compared and self.compared[0] is run else None
-        chosen = Chosen(run, self.segment, self.quantity, self.joint, self.zoom, run.is_checked, compared,
-                        tuple(self.doing.values()))
+        chosen = self.chosen()
+        compared = chosen.compared
         for view in self.screen_stack[0].walk_children():  # the later views are mounted after the first screen
             if isinstance(view, View) and view.is_mounted:
                 view.sync(chosen)
@@ -214,6 +220,13 @@ class PtpApp(App[None]):
         if comparing and compared is None and self.comparing is not run:
             self.comparing = run
             self.compare(self.current, run)
+
+    def chosen(self) -> Chosen:
+        """The state as the views draw it."""
+        run = self.run_now
+        compared = self.compared[1] if self.compared and self.compared[0] is run else None
+        return Chosen(run, self.segment, self.quantity, self.joint, self.zoom, run.is_checked, compared,
+                      tuple(self.doing.values()))
 
     def readable(self, run: Run, tell: bool = False) -> bool:
         """Whether `run`'s trajectory can be read (written results are read when first shown); `tell` says why not."""

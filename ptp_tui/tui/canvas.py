@@ -5,8 +5,10 @@ from __future__ import annotations
 
 from typing import Hashable
 
+from rich.text import Text
 from textual.app import RenderResult
 from textual.content import Content
+from textual.geometry import Size
 from textual_plotext import PlotextPlot
 
 
@@ -17,17 +19,23 @@ class Curves(PlotextPlot):
     def __init__(self) -> None:
         super().__init__()
         self.figure = 0  # counts the drawings
-        self.built: tuple[Hashable, RenderResult] | None = None
+        self.built: tuple[Hashable, Content] | None = None
 
     def changed(self) -> None:
         """The figure was drawn anew: build it at the next repaint."""
         self.figure += 1
         self.refresh()
 
-    def render(self) -> RenderResult:
-        if not self.figure:  # laid out but not drawn yet (its size sets the drawing): plotext would build an empty one
-            return ""
-        key = (self.figure, self.size, self.app.theme)
+    def built_at(self, size: Size) -> Content:
+        """The figure at `size`, built once per drawing, size and theme (as PlotextPlot.render builds it, which
+        takes the widget's size: the Plot view's first figure is built hidden, at the size it will get)."""
+        key = (self.figure, size, self.app.theme)
         if self.built is None or self.built[0] != key:
-            self.built = (key, Content.from_rich_text(super().render()))  # converted once, not at every repaint
+            self.plt.plotsize(size.width, size.height)
+            self.plt._set_size(size.width, size.height)
+            self.plt.theme(self._get_plotext_theme_name(self.app.theme))
+            self.built = (key, Content.from_rich_text(Text.from_ansi(self.plt.build())))  # converted once
         return self.built[1]
+
+    def render(self) -> RenderResult:
+        return self.built_at(self.size) if self.figure else ""  # nothing drawn yet: no empty figure built

@@ -12,13 +12,14 @@ from __future__ import annotations
 import gc
 import time
 
-QUIET = 1.0  # s: a pause this long, after anything happened, collects
-BUSY = 0.05  # share of QUIET in CPU time: above it the app is still drawing (a slow answer is no pause)
+TICK = 1.0  # s between looks at the app
+QUIET = 2.0  # s without a key (a loaded machine may take a second to answer one) ...
+BUSY = 0.05  # ... and under this share of a tick's time in CPU (the app still drawing): a pause
 
 
 class IdleCollector:
-    """`touch` on each key; `tick` (every QUIET seconds) freezes the heap while keys come or the app works, and
-    collects it once a pause of QUIET seconds, with neither, follows some."""
+    """`touch` on each key; `tick` (every TICK seconds) freezes the heap while keys come or the app works, and
+    collects it once when a pause follows some."""
 
     def __init__(self) -> None:
         self.last = time.monotonic()  # of the last key
@@ -29,7 +30,7 @@ class IdleCollector:
         self.last, self.dirty = time.monotonic(), True
 
     def tick(self) -> None:
-        if time.monotonic() - self.last < QUIET or time.process_time() - self.cpu > BUSY * QUIET:
+        if time.monotonic() - self.last < QUIET or time.process_time() - self.cpu > BUSY * TICK:
             self.dirty = True
             gc.freeze()  # collected at the next pause
         elif self.dirty:

@@ -13,6 +13,7 @@ import numpy as np
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Vertical
+from textual.geometry import Size
 from textual.widgets import Static
 
 from ptp_tui.tui.session import Run
@@ -85,7 +86,16 @@ def limit_lines(run: Run, quantity: str, joint: int, samples: int = SAMPLES) -> 
         level = levels[np.clip(np.searchsorted(ends, t, side="right") - 1, 0, len(levels) - 1)]
     else:
         level, t = np.repeat(levels, 2), np.repeat(ends, 2)[1:-1]
+    t, level = corners(t, level)
     return [(t, level), (t, -level)]
+
+
+def corners(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline (t, v) without the points inside its flat runs (the same line: plotext's cost grows with the
+    points, and a limit is mostly flat)."""
+    inner = np.zeros(len(v), bool)
+    inner[1:-1] = (v[1:-1] == v[:-2]) & (v[1:-1] == v[2:])
+    return t[~inner], v[~inner]
 
 
 def segment_window(run: Run, segment: int) -> tuple[float, float]:
@@ -107,6 +117,7 @@ class TrajectoryPlot(View, Vertical):
     dotted lines; the legend above the canvas."""
 
     can_focus = True
+    expected = Size(0, 0)  # the canvas size it will get when first shown (see `expect`)
 
     def compose(self) -> ComposeResult:
         from ptp_tui.tui.canvas import Curves
@@ -118,13 +129,28 @@ class TrajectoryPlot(View, Vertical):
     def canvas(self) -> Curves:
         return self.query_one("Curves")
 
+    def expect(self, pane: Size) -> None:
+        """Shown in a pane of size `pane`, its canvas will get the pane less the legend line: draw at that size
+        while hidden (a wrong guess costs a drawing when shown)."""
+        self.expected = Size(pane.width, pane.height - 1)
+
+    @property
+    def canvas_size(self) -> Size:
+        """The canvas' size, or while it is not laid out, the size expected."""
+        return self.canvas.size if self.canvas.size.area else self.expected
+
     def sync(self, chosen: Chosen) -> None:
-        if self.canvas.size.area:  # laid out: its width sets the points drawn (a resize syncs again)
+        if self.canvas_size.area:  # its width sets the points drawn (a resize syncs again)
             super().sync(chosen)
+
+    def prepare(self, chosen: Chosen) -> None:
+        """Draw `chosen` and build the figure (plotext's share of a drawing: the largest)."""
+        super().prepare(chosen)
+        self.canvas.built_at(self.canvas_size)
 
     def key(self, chosen: Chosen) -> Hashable:
         c = chosen
-        return c.run, c.segment, c.quantity, c.joint, c.zoom, self.canvas.size
+        return c.run, c.segment, c.quantity, c.joint, c.zoom, self.canvas_size
 
     def draw(self, chosen: Chosen) -> None:
         """Plot the chosen quantity and joint (None: every joint) along the whole run, highlighting (or zoomed
@@ -132,7 +158,7 @@ class TrajectoryPlot(View, Vertical):
         run, segment, quantity, joint, zoom = chosen.run, chosen.segment, chosen.quantity, chosen.joint, chosen.zoom
         traj = run.trajectory
         canvas = self.canvas
-        samples = 2 * max(canvas.size.width, 20)
+        samples = 2 * max(self.canvas_size.width, 20)
         plt = canvas.plt
         plt.clear_figure()
         start, end = segment_window(run, segment)

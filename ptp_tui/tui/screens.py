@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+import textwrap
+from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from rich.console import Group
-from rich.table import Table
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical, VerticalScroll
+from textual.content import Content
+from textual.geometry import Size
 from textual.screen import ModalScreen
 from textual.suggester import Suggester
+from textual.widget import Widget
 from textual.widgets import Checkbox, Input, Label, Static
 
 from ptp_tui.errors import PtpError
@@ -54,17 +57,29 @@ COLUMNS = (
 )
 
 
-def help_text() -> Group:
-    """The keys and the glossary as two borderless two-column tables."""
-    tables = []
+@lru_cache(maxsize=4)
+def help_text(width: int) -> Content:
+    """The keys and the glossary as two two-column tables, wrapped to `width` cells: plain lines, built once per
+    width (a Rich table measured and wrapped itself at every opening, a tenth of a second)."""
+    lines: list[Content] = []
     for title, rows in (("Keys", KEYS), ("What the columns mean", COLUMNS)):
-        table = Table(box=None, show_header=False, title=title, title_style="bold", title_justify="left", expand=True)
-        table.add_column(style="bold cyan", no_wrap=True)
-        table.add_column(ratio=1)
+        left = max(len(key) for key, _ in rows) + 1
+        lines += [Content(""), Content.styled(title, "bold")] if lines else [Content.styled(title, "bold")]
         for key, text in rows:
-            table.add_row(key, text)
-        tables.append(table)
-    return Group(tables[0], "", tables[1])
+            wrapped = textwrap.wrap(text, max(width - left, 10)) or [""]
+            lines.append(Content.assemble((key.ljust(left), "bold $accent"), wrapped[0]))
+            lines += [Content(" " * left + more) for more in wrapped[1:]]
+    return Content("\n").join(lines)
+
+
+class HelpText(Widget):
+    """The help text at the widget's width."""
+
+    def get_content_height(self, container: Size, viewport: Size, width: int) -> int:
+        return help_text(width).plain.count("\n") + 1
+
+    def render(self) -> Content:
+        return help_text(self.size.width)
 
 
 class HelpScreen(ModalScreen[None]):
@@ -74,7 +89,7 @@ class HelpScreen(ModalScreen[None]):
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="help"):
-            yield Static(help_text())
+            yield HelpText()
 
 
 class PathSuggester(Suggester):

@@ -56,8 +56,12 @@ class View:
 
     def sync(self, chosen: Chosen) -> None:
         """Draw `chosen` if it is on screen and differs from what is drawn."""
-        if not all(node.display for node in self.ancestors_with_self):  # hidden: drawn when its view is shown
-            return
+        if all(node.display for node in self.ancestors_with_self):  # hidden: drawn when its view is shown
+            self.prepare(chosen)
+
+    def prepare(self, chosen: Chosen) -> None:
+        """Draw `chosen` if it differs from what is drawn, shown or not (the app's warm-up draws the hidden views
+        before their first appearance, so that showing one only lays it out)."""
         key = self.key(chosen)
         if key != self.drawn:
             self.drawn = key

@@ -1,5 +1,5 @@
-"""The TUI's views follow its reactive state: a hidden view is drawn only when shown, a key redraws only what
-it changes, the compare and what-if tables come in pages, the plot has two points per canvas column, the
+"""The TUI's views follow its reactive state: a hidden view is drawn once by the warm-up after the first
+screen and then only when shown, a key redraws only what it changes, the compare and what-if tables come in pages, the plot has two points per canvas column, the
 footer is rebuilt only when its keys change, and the what-if form checks options as `ptp plan` does."""
 
 from __future__ import annotations
@@ -40,18 +40,20 @@ def test_a_hidden_view_is_drawn_when_shown_and_a_key_redraws_only_what_it_change
     joints, plots = count_draws(monkeypatch, JointsTable), count_draws(monkeypatch, TrajectoryPlot)
 
     async def steps(app, pilot):
+        await settle(app, pilot)  # the warm-up after the first screen draws the hidden Joints and Plot views once
+        assert joints == [("joints", 0)] and plots == [("plot", 0)]
         await pilot.press("right_square_bracket", "right_square_bracket")  # Browse at 80x24: no joints, no plot
         await pilot.pause()
-        assert joints == [] and plots == []
+        assert joints == [("joints", 0)] and plots == [("plot", 0)]
         await pilot.press("2")
         await pilot.pause()
-        assert joints == [("joints", 2)]
+        assert joints == [("joints", 0), ("joints", 2)]
         await pilot.press("tab", "shift+tab", "1", "2")  # focus and views move, the segment stays: nothing new
         await pilot.pause()
-        assert joints == [("joints", 2)] and plots == []
+        assert joints == [("joints", 0), ("joints", 2)] and plots == [("plot", 0)]
         await pilot.press("3", "z", "z")
         await pilot.pause()
-        assert plots == [("plot", 2)] * 3 and joints == [("joints", 2)]
+        assert plots == [("plot", 0)] + [("plot", 2)] * 3 and joints == [("joints", 0), ("joints", 2)]
 
     drive(example(), steps)
 
