@@ -8,9 +8,10 @@ process, steadier on a shared machine; runs of the two trees alternate), on
     `ptp plan` of the same file (the peer: planning and printing, no screen);
   - a batch folder of 10,000 inputs (both methods, 20,000 runs; written once into a cache folder with
     the batch layout: one segments part per input and runs.parquet), against the previous code too.
-Keys: in one process for each tree, through Textual's Pilot on the 500-waypoint file, the time from a
-key press to the screen being idle again, for each key of the main screen (workers run beside it, not
-counted).
+Keys: in one process for each tree and input (the 500-waypoint file, the batch folder), through Textual's
+Pilot, the time from a key press to the screen being idle again, for each key of the main screen, twice
+(the first round holds each view's first appearance); the keys start 3 s after the first screen, as a
+person reads it first (workers run beside it, not counted).
 
     python tests/benchmarks/bench_tui.py [--ref main] [--runs 3] [--json PATH]
 """
@@ -43,6 +44,7 @@ SIZE = (24, 80)  # rows, columns
 MARKERS = (b"segment 1/", b"Quit")  # the context line of the chosen run, and the footer
 TIMEOUT = 120.0  # s; the previous code may take far longer on these inputs: then "> 120"
 CACHE = Path(tempfile.gettempdir()) / "ptp_bench_tui"
+READ = 3.0  # s from the first screen to the first key
 KEYS = ("right_square_bracket", "left_square_bracket", "down", "up", "right_curly_bracket", "2", "3", "v", "j",
         "z", "z", "4", "5", "1", "question_mark", "escape")
 JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
@@ -133,12 +135,16 @@ def plain_plan(path: Path) -> float:
 
 def key_times(path: Path) -> dict[str, list[tuple[float, float]]]:
     """Wall and CPU milliseconds of this process from each key press to an idle screen, through Pilot, on
-    `path` (CPU time leaves out other work on a shared machine, and the children that plan and verify)."""
+    `path` (a waypoint file or a results folder; CPU time leaves out other work on a shared machine, and the
+    children that plan and verify)."""
     from ptp_tui.tui.app import PtpApp
     from ptp_tui.tui.session import Session
 
     session = Session()
-    session.add_waypoints(path, "ur5e", accel="coupled", later=True)
+    if path.is_dir():
+        session.add_results(path)
+    else:
+        session.add_waypoints(path, "ur5e", accel="coupled", later=True)
     times: dict[str, list[tuple[float, float]]] = {}
 
     async def main() -> None:
@@ -146,6 +152,7 @@ def key_times(path: Path) -> dict[str, list[tuple[float, float]]]:
         app.animation_level = "none"
         async with app.run_test(size=SIZE[::-1]) as pilot:
             await pilot.pause()
+            await pilot.pause(READ)
             for _ in range(2):
                 for key in KEYS:
                     start, cpu = time.perf_counter(), time.process_time()
@@ -200,21 +207,25 @@ def main() -> None:
     rows.append({"what": "peer: ptp plan of the 500 waypoints (proposed, reference; verified)", "unit": "s",
                  "this": plan, "ratio": rows[0]["this"] / plan if rows[0]["this"] else None})
     shown = len(rows) - 1  # the first-screen rows
-    with tempfile.TemporaryDirectory() as tmp:
-        keys, was = keys_in(ROOT, waypoints), keys_in(previous_code(args.ref, Path(tmp)), waypoints)
-    for i, clock in enumerate(("wall", "CPU")):
-        every, before = ([t[i] for ts in k.values() for t in ts] for k in (keys, was))
-        for what, pick in (("median", statistics.median), ("slowest", max)):
-            now, then = pick(every), pick(before)
-            rows.append({"what": f"key press to idle screen, 500 waypoints, {clock}: {what} of {len(every)}",
-                         "unit": "ms", "this": now, args.ref: then, "ratio": now / then})
+    slowest, cpu_slowest = {}, []
+    for name, path in (("500 waypoints", waypoints), ("batch folder", batch)):
+        with tempfile.TemporaryDirectory() as tmp:
+            keys, was = keys_in(ROOT, path), keys_in(previous_code(args.ref, Path(tmp)), path)
+        for i, clock in enumerate(("wall", "CPU")):
+            every, before = ([t[i] for ts in k.values() for t in ts] for k in (keys, was))
+            for what, pick in (("median", statistics.median), ("slowest", max)):
+                now, then = pick(every), pick(before)
+                rows.append({"what": f"key press to idle screen, {name}, {clock}: {what} of {len(every)}",
+                             "unit": "ms", "this": now, args.ref: then, "ratio": now / then})
+        cpu_slowest.append(rows[-1]["this"])
+        slowest[name] = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
     columns = {"what": "", "unit": "", "this": ".3f", args.ref: ".3f", "ratio": ".3f"}
-    slowest = {k: [round(max(t[i] for t in v), 1) for i in (0, 1)] for k, v in keys.items()}
-    extra = {"target": "first screen < 2 s on both; every key < 100 ms", "key_ms_slowest_wall_cpu": slowest,
-             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:shown:2]) and rows[-3]["this"] < 100}
+    extra = {"target": "first screen < 2 s on both; every key < 100 ms (CPU)", "key_ms_slowest_wall_cpu": slowest,
+             "met": all(r["this"] is not None and r["this"] < 2.0 for r in rows[:shown:2]) and max(cpu_slowest) < 100}
     report("tui", "TUI: first screen (s) and keys, against the previous code in the same run", rows, columns,
            extra, args.json)
-    print("slowest ms per key (wall, CPU):", slowest)
+    for name, keys in slowest.items():
+        print(f"slowest ms per key, {name} (wall, CPU):", keys)
 
 
 if __name__ == "__main__":
