@@ -11,7 +11,10 @@ from typing import Callable, Hashable
 
 import numpy as np
 from rich.text import Text
+from textual import events
+from textual.geometry import Size
 from textual.message import Message
+from textual.widget import Widget
 from textual.widgets import DataTable
 
 from ptp_tui.tui.session import Run
@@ -71,6 +74,22 @@ class Table(DataTable):
     def __init__(self, *columns: str, id: str, classes: str | None = None) -> None:
         super().__init__(id=id, classes=classes, cursor_type="row", zebra_stripes=True)
         self.add_columns(*columns)
+        self.sized = Size(0, 0)  # the size of the last resize
+
+    def _on_resize(self, event: events.Resize) -> None:
+        """Keep the rendered cells when a view is shown again at the size it had: DataTable renders every
+        visible cell anew after any resize, though a cell depends on its column's width only."""
+        if event.size == self.sized:
+            event.prevent_default()  # DataTable's handler, the only one after this class
+        self.sized = event.size
+
+    def notify_style_update(self) -> None:
+        """Drop the cached styles, not the rendered cells and lines: each is keyed by its style and the table's
+        pseudo-classes already, so a focus moving in and out (every change of view) finds its own again."""
+        Widget.notify_style_update(self)
+        self._styles_cache.clear()
+        self._get_styles_to_render_cell.cache_clear()
+        self.refresh()
 
     def set_columns(self, columns: tuple[str, ...]) -> None:
         """Use these columns (rebuilt only when they differ from the present ones)."""
