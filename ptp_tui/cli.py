@@ -19,6 +19,7 @@ from typer.core import TyperGroup
 
 from ptp_tui import __version__
 from ptp_tui.cli_errors import error_line, fail, guarded, state
+from ptp_tui.cli_values import quicken
 from ptp_tui.errors import PtpError
 from ptp_tui.export_commands import export, plot
 from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES, METHOD_NAMES
@@ -32,11 +33,13 @@ class PtpGroup(TyperGroup):
 
     def __init__(self, **attrs: Any) -> None:
         super().__init__(**attrs)
+        quicken(self)
         name_values(self.commands.values())
 
     def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
         head = args[: args.index("--")] if "--" in args else args
         state["debug"] = "--debug" in head
+        quicken(self)  # typer's completion options are added after __init__
         with one_line_usage_errors(ctx):
             return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
 
@@ -61,9 +64,10 @@ def one_line_usage_errors(ctx: Any) -> Iterator[None]:
 
 def name_values(commands: Any) -> None:
     """Every option's value named by its parameter (ROBOT, not <str>), every argument by its name alone (TARGETS,
-    not TARGETS <list[str]>), in sub-groups (`ptp robot ...`) too."""
+    not TARGETS <list[str]>), in sub-groups (`ptp robot ...`) too; plain values are converted without pydantic."""
     for command in commands:
         name_values(getattr(command, "commands", {}).values())
+        quicken(command)
         for param in command.params:
             if param.param_type_name == "argument":
                 param.display_type_rich = lambda ctx: None  # typer's argument help shows the Python type

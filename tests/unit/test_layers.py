@@ -25,7 +25,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("verify", ("verify", "torque_safe", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "recheck", "consistency")),
     ("batch/export", ("batch", "export")),
-    ("cli/tui", ("cli", "cli_errors", "__main__", "robot_cli", "export_commands", "tui")),
+    ("cli/tui", ("cli", "cli_errors", "cli_values", "__main__", "robot_cli", "export_commands", "tui")),
 )
 
 # Upward edges allowed while a file is being reshaped (none today).

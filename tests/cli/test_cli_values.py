@@ -1,0 +1,91 @@
+"""Command-line values converted without pydantic (ptp_tui/cli_values.py) are what typer's own conversion gives:
+the same value of the same type for every text, the same error line for a bad one; `ptp plan` loads no pydantic."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import typer
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from typer._coercion import build_runtime_param
+
+from ptp_tui.cli import app
+from ptp_tui.cli_values import QuickParam
+
+NUMBERS = st.one_of(
+    st.floats(allow_nan=False).map(repr), st.integers(-10**20, 10**20).map(str),
+    st.from_regex(r"[+-]?\d{0,4}\.?\d{0,4}([eE][+-]?\d{1,3})?", fullmatch=True),
+)
+TEXTS = st.one_of(st.text(max_size=12), NUMBERS, st.sampled_from(["", " 1", "1_0", "0x10", "007", "inf", "-nan", "a\udcff"]))
+
+
+def params() -> dict[str, object]:
+    """Every parameter of every `ptp` command that the quick conversion took, by command and name."""
+    found = {}
+
+    def walk(command: object, path: str) -> None:
+        for name, sub in getattr(command, "commands", {}).items():
+            walk(sub, f"{path} {name}")
+        found.update({f"{path} {p.name}": p for p in command.params if isinstance(p._runtime_param, QuickParam)})
+
+    walk(typer.main.get_command(app), "ptp")
+    return found
+
+
+PARAMS = params()
+
+
+def outcome(runtime: object, param: object, value: object) -> tuple[str, object]:
+    """What a runtime conversion gives `value`: its value and type, or its error message."""
+    try:
+        got = runtime.coerce(value, param=param, ctx=None)
+    except typer.BadParameter as exc:
+        return "error", exc.format_message()
+    return type(got).__name__, repr(got)  # repr: a NaN equals a NaN
+
+
+def test_every_plain_parameter_is_quick() -> None:
+    """Every text, number and path parameter of the commands is converted quickly (so pydantic never loads)."""
+    kinds = {p.type_descriptor.annotation for p in PARAMS.values()}
+    assert {str, float, int, Path, list[str]} <= kinds
+    assert {"ptp plan waypoints", "ptp plan rate", "ptp plan method", "ptp batch workers"} <= set(PARAMS)
+
+
+@settings(max_examples=300, deadline=None)
+@given(name=st.sampled_from(sorted(PARAMS)), text=TEXTS, many=st.integers(1, 3))
+def test_a_value_converts_as_typer_converts_it(name, text, many) -> None:
+    param = PARAMS[name]
+    value = (text,) * many if param.type_descriptor.annotation == list[str] else text
+    typers = build_runtime_param(param.type_descriptor)
+    assert outcome(param._runtime_param, param, value) == outcome(typers, param, value)
+
+
+@pytest.mark.parametrize("value", [1000.0, 0, 7, 2**60, True, Path("out")])
+def test_a_default_or_config_value_converts_as_typer_converts_it(value) -> None:
+    """Values that are not text (defaults, ptp.toml's numbers) too."""
+    for param in PARAMS.values():
+        typers = build_runtime_param(param.type_descriptor)
+        assert outcome(param._runtime_param, param, value) == outcome(typers, param, value)
+
+
+def test_plan_loads_no_pydantic(tmp_path) -> None:
+    """A whole `ptp plan` (and its --help) runs without importing pydantic, 0.07 to 0.1 s of every start."""
+    (tmp_path / "w.csv").write_text("J1,J2,J3,J4,J5,J6\n0,0,0,0,0,0\n1,1,1,1,1,1\n")
+    code = (
+        "import sys\nfrom ptp_tui.cli import main\nsys.argv = ['ptp', *sys.argv[1:]]\n"
+        "try:\n    main()\nfinally:\n    print('pydantic' in sys.modules, file=sys.stderr)"
+    )
+    for args in (["plan", "w.csv", "-r", "paper6", "--rate", "0", "--no-verify", "-o", "out", "-m", "proposed"], ["plan", "-h"]):
+        proc = subprocess.run([sys.executable, "-c", code, *args], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0 and proc.stderr.strip() == "False", proc.stderr
+
+
+def test_a_bad_value_keeps_typers_error_line(tmp_path) -> None:
+    """`--rate abc` falls back to typer's conversion: its message, as one error line, exit 2."""
+    from typer.testing import CliRunner
+
+    result = CliRunner().invoke(app, ["plan", str(tmp_path / "w.csv"), "-r", "paper6", "--rate", "abc"])
+    assert result.exit_code == 2
+    assert "error: Invalid value for '--rate': Input should be a valid number" in result.output
