@@ -7,6 +7,7 @@ so `ptp --help` and `ptp plan` start fast.
 from __future__ import annotations
 
 import contextlib
+import gc
 import json
 import math
 import os
@@ -647,3 +648,5 @@ def main() -> None:
             raise
         error_line(f"internal error ({type(exc).__name__}: {exc}); rerun with --debug and report it")
         sys.exit(1)
+    finally:  # what is left goes with the process: Python's collections at exit would walk it, 0.07 to 0.1 s
+        gc.freeze()

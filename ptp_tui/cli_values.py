@@ -18,8 +18,8 @@ EXACT = 2**53  # integers a float holds exactly
 
 
 def plain_text(value: Any) -> str | None:
-    """A str that encodes to UTF-8 (no escaped undecodable bytes), as it is; None for anything else."""
-    if type(value) is not str:
+    """A str without NUL that encodes to UTF-8 (no escaped undecodable bytes), as it is; None for anything else."""
+    if type(value) is not str or "\x00" in value:
         return None
     try:
         value.encode("utf-8")

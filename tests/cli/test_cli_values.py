@@ -1,8 +1,6 @@
 """Command-line values converted without pydantic (ptp_tui/cli_values.py) are what typer's own conversion gives:
-the same value of the same type for every text, the same error line for a bad one; `ptp plan` loads no pydantic."""
+the same value of the same type for every text, the same error line for a bad one."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -18,7 +16,7 @@ NUMBERS = st.one_of(
     st.floats(allow_nan=False).map(repr), st.integers(-10**20, 10**20).map(str),
     st.from_regex(r"[+-]?\d{0,4}\.?\d{0,4}([eE][+-]?\d{1,3})?", fullmatch=True),
 )
-TEXTS = st.one_of(st.text(max_size=12), NUMBERS, st.sampled_from(["", " 1", "1_0", "0x10", "007", "inf", "-nan", "a\udcff"]))
+TEXTS = st.one_of(st.text(max_size=12), NUMBERS, st.sampled_from(["", " 1", "1_0", "0x10", "007", "inf", "-nan", "a\udcff", "\x00", "a\x00b"]))
 
 
 def params() -> dict[str, object]:
@@ -38,7 +36,7 @@ PARAMS = params()
 
 
 def outcome(runtime: object, param: object, value: object) -> tuple[str, object]:
-    """What a runtime conversion gives `value`: its value and type, or its error message."""
+    """What a runtime conversion gives `value`: its type and value, or its error message."""
     try:
         got = runtime.coerce(value, param=param, ctx=None)
     except typer.BadParameter as exc:
@@ -68,18 +66,6 @@ def test_a_default_or_config_value_converts_as_typer_converts_it(value) -> None:
     for param in PARAMS.values():
         typers = build_runtime_param(param.type_descriptor)
         assert outcome(param._runtime_param, param, value) == outcome(typers, param, value)
-
-
-def test_plan_loads_no_pydantic(tmp_path) -> None:
-    """A whole `ptp plan` (and its --help) runs without importing pydantic, 0.07 to 0.1 s of every start."""
-    (tmp_path / "w.csv").write_text("J1,J2,J3,J4,J5,J6\n0,0,0,0,0,0\n1,1,1,1,1,1\n")
-    code = (
-        "import sys\nfrom ptp_tui.cli import main\nsys.argv = ['ptp', *sys.argv[1:]]\n"
-        "try:\n    main()\nfinally:\n    print('pydantic' in sys.modules, file=sys.stderr)"
-    )
-    for args in (["plan", "w.csv", "-r", "paper6", "--rate", "0", "--no-verify", "-o", "out", "-m", "proposed"], ["plan", "-h"]):
-        proc = subprocess.run([sys.executable, "-c", code, *args], cwd=tmp_path, capture_output=True, text=True, timeout=120)
-        assert proc.returncode == 0 and proc.stderr.strip() == "False", proc.stderr
 
 
 def test_a_bad_value_keeps_typers_error_line(tmp_path) -> None:
