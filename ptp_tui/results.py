@@ -355,9 +355,10 @@ def continuous_from_segments(frame: pl.DataFrame) -> ContinuousTrajectory:
     )
 
 
-# zstd at level 1 is as small as the default level 3 here (57.9 against 57.7 MB for 200,000 6-DOF segments) in
-# 0.6 instead of 0.8 s of CPU; no reader of these tables filters on column statistics, which cost 0.05 s more.
-PARQUET_OPTIONS: dict[str, Any] = {"compression": "zstd", "compression_level": 1, "statistics": False}
+# lz4 (parquet's LZ4_RAW, which polars, DuckDB and Arrow read): most columns are doubles of full precision, which
+# no codec shrinks much, and zstd spent its time trying: 200,000 6-DOF segments are 70.5 MB instead of 57.9 (zstd
+# level 1) and the whole `ptp plan` takes 10 % less CPU. No reader filters on column statistics (0.05 s more).
+PARQUET_OPTIONS: dict[str, Any] = {"compression": "lz4", "statistics": False}
 
 
 def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | None = None) -> None:
