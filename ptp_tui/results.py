@@ -109,7 +109,19 @@ def framed(data: dict[str, Any], schema: dict[str, Any]) -> pl.DataFrame:
 def names_at(names: tuple[str, ...], index: np.ndarray) -> pl.Series:
     """The names at `index` as a NAME column (null at -1), without a Python list per row."""
     index = np.asarray(index)
-    return pl.Series([*names, None], dtype=NAME)[np.where(index >= 0, index, len(names))]
+    return gathered(names, np.where(index >= 0, index, len(names)).astype(np.uint32))
+
+
+def tiled_names(names: tuple[str, ...], times: int) -> pl.Series:
+    """`names` one after the other, `times` over, as a NAME column: the joint of each row of a table by time
+    (or segment) and joint."""
+    return gathered(names, np.tile(np.arange(len(names), dtype=np.uint32), times))
+
+
+def gathered(names: tuple[str, ...], codes: np.ndarray) -> pl.Series:
+    """The NAME column of `names` (and null after them) at the uint32 `codes`: polars gathers by these as they
+    are, where other integers would be converted and checked first."""
+    return pl.Series([*names, None], dtype=NAME).gather(pl.Series(codes))
 
 
 def run_columns(run: dict[str, Any] | None) -> dict[str, pl.Expr]:
@@ -139,9 +151,9 @@ def samples_frame(traj: Trajectory, rate: float, source: str, robot: Robot | Non
         {
             "source": constant(source, NAME),
             "method": constant(traj.method, NAME),
-            "segment": np.repeat(traj.segment_at(t) + 1, n_j).astype(np.int32),
+            "segment": np.repeat((traj.segment_at(t) + 1).astype(np.int32), n_j),
             "t": np.repeat(t, n_j),
-            "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_t)),
+            "joint": tiled_names(traj.joint_names, n_t),
             "q": state.q.ravel(), "qd": state.qd.ravel(), "qdd": state.qdd.ravel(), "qddd": state.qddd.ravel(),
             "torque": torque, "torque_share": share,
         },
@@ -196,7 +208,7 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
     }
     data = {
         "source": constant(source, NAME), "method": constant(traj.method, NAME),
-        "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
+        "joint": tiled_names(traj.joint_names, n_s),
         "joint_index": np.tile(np.arange(n_j, dtype=np.int32), n_s),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
@@ -211,10 +223,11 @@ def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = N
 
 
 def per_row(each: dict[str, Any], n_j: int) -> dict[str, pl.Series]:
-    """Per-segment columns repeated on each of a segment's `n_j` joint rows, by one polars gather (one copy)."""
+    """Per-segment columns repeated on each of a segment's `n_j` joint rows, by one polars gather of the frame's rows
+    (one copy; gathering column by column converted the row numbers once per column)."""
     frame = pl.DataFrame(each, schema={c: SEGMENT_SCHEMA[c] for c in each})
     rows = pl.Series(np.repeat(np.arange(frame.height, dtype=np.uint32), n_j))
-    return {s.name: s for s in frame.select(pl.all().gather(rows)).get_columns()}
+    return {s.name: s for s in frame[rows].get_columns()}
 
 
 def same_type(found: Any, wanted: Any) -> bool:
@@ -303,7 +316,7 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: dict
     data.update({
         "source": constant(source, NAME), "method": constant(traj.method, NAME),
         "segment": np.repeat(np.arange(1, n_s + 1), n_j).astype(np.int32),
-        "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
+        "joint": tiled_names(traj.joint_names, n_s),
         "joint_index": np.tile(np.arange(n_j), n_s).astype(np.int32),
         "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
         "displacement": traj.displacement.ravel(),
