@@ -34,13 +34,12 @@ class PtpGroup(TyperGroup):
 
     def __init__(self, **attrs: Any) -> None:
         super().__init__(**attrs)
-        quicken(self)
         name_values(self.commands.values())
 
     def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
         head = args[: args.index("--")] if "--" in args else args
         state["debug"] = "--debug" in head
-        quicken(self)  # typer's completion options are added after __init__
+        quicken(self)  # the group's own options (typer adds some after __init__)
         with one_line_usage_errors(ctx):
             return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
 

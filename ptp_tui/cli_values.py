@@ -112,6 +112,7 @@ def install(param: Any) -> None:
     if RuntimeParam is None or descriptor is None or getattr(param, "_runtime_param", 0) is not None:
         return
     info, annotation = descriptor.parameter_info, descriptor.annotation
-    if info.parser is not None or info.path_type not in (None, Path) or not (annotation is Path or annotation in READERS):
+    bounded = info.min is not None or info.max is not None  # typer checks or clamps these numbers
+    if info.parser is not None or info.path_type not in (None, Path) or bounded or not (annotation is Path or annotation in READERS):
         return
     param._runtime_param = QuickParam(info, annotation, READERS.get(annotation), descriptor)

@@ -75,3 +75,20 @@ def test_a_bad_value_keeps_typers_error_line(tmp_path) -> None:
     result = CliRunner().invoke(app, ["plan", str(tmp_path / "w.csv"), "-r", "paper6", "--rate", "abc"])
     assert result.exit_code == 2
     assert "error: Invalid value for '--rate': Input should be a valid number" in result.output
+
+
+
+def test_a_bounded_number_keeps_typers_conversion() -> None:
+    """A number option with a min or max (which typer checks or clamps) is left to typer's conversion."""
+    from ptp_tui.cli_values import install
+
+    demo = typer.Typer()
+
+    @demo.command()
+    def command(n: int = typer.Option(1, min=1), x: float = typer.Option(1.0)) -> None:
+        """A command with a bounded and a plain number."""
+
+    params = {p.name: p for p in typer.main.get_command(demo).params}
+    for p in params.values():
+        install(p)
+    assert params["n"]._runtime_param is None and isinstance(params["x"]._runtime_param, QuickParam)
