@@ -57,7 +57,9 @@ def read_waypoints(
         header, rows, lines, header_line = _csv_rows(path)
         where = f"line {header_line}"
     order = _column_order(path, where, header, rows, joint_names)
-    values = np.ascontiguousarray(rows[:, order])  # C order: the model computes per row
+    # C order, as the model computes per row; the reader's own writable rows are used as they are when in order
+    own = rows.flags.c_contiguous and rows.flags.writeable and order == list(range(rows.shape[1]))
+    values = rows if own else np.ascontiguousarray(rows[:, order])
     linear = np.array(prismatic if prismatic is not None else [False] * len(joint_names), bool)
     if degrees:
         values[:, ~linear] = np.deg2rad(values[:, ~linear])
@@ -321,7 +323,8 @@ def _column_order(
 def _check_steps(path: Path, values: np.ndarray, lines: list[int], names: tuple[str, ...]) -> None:
     """Steps beyond what the planner computes with (unbounded joints, absurd units) are refused here, by line."""
     with np.errstate(over="ignore", invalid="ignore"):
-        small = np.abs(np.diff(values, axis=0)) <= MAX_STEP
+        steps = np.diff(values, axis=0)
+        small = np.abs(steps, out=steps) <= MAX_STEP
     if small.all():
         return
     row, col = map(int, np.argwhere(~small)[0])

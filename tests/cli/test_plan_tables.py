@@ -37,3 +37,4 @@ def test_a_zstd_table_of_an_earlier_version_reads_the_same(tmp_path) -> None:
     assert old.equals(written) and old.schema == written.schema
     assert trajectory_from_segments(old).total_time == trajectory_from_segments(written).total_time
     assert PARQUET_OPTIONS["compression"] == "lz4"
+
