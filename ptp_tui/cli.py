@@ -637,6 +637,9 @@ def main() -> None:
     """Console entry point."""
     # numpy's BLAS starts a thread per core at import, 0.03 s of CPU; ptp's linear algebra is on 6 x 6 matrices
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # A command makes most of its objects once, importing modules: the collector walked them after every 700 new
+    # objects, 0.05 s of a 1.2 s plan. After 100,000 it still runs in a long TUI session or batch, MBs apart.
+    gc.set_threshold(100_000, 10, 10)
     try:
         app(prog_name="ptp")  # the same usage lines and completion variable under python -m ptp_tui
     except KeyboardInterrupt:

@@ -1,5 +1,6 @@
 """What a whole `ptp` process spends besides its work: no pydantic at start (typer's value adapters,
-0.07 to 0.1 s), no walk of every object by Python's collections at exit (0.07 to 0.1 s)."""
+0.07 to 0.1 s), the cyclic collector run after 100,000 new objects rather than 700 (0.05 s of a 200,000-segment
+plan), no walk of every object by Python's collections at exit (0.07 to 0.1 s)."""
 
 import subprocess
 import sys
@@ -24,10 +25,12 @@ def test_plan_loads_no_pydantic(tmp_path) -> None:
 
 def test_the_objects_left_at_exit_are_frozen(tmp_path) -> None:
     """After the command (and its output) the objects left are frozen, out of the collections at exit; a failed
-    command too."""
-    code = "import atexit, gc\n" + RUN + "atexit.register(lambda: print(gc.get_freeze_count() > 0, file=sys.stderr))\nmain()"
+    command too. The collector ran at its raised threshold."""
+    code = "import atexit, gc\n" + RUN + (
+        "atexit.register(lambda: print(gc.get_freeze_count() > 0, gc.get_threshold()[0], file=sys.stderr))\nmain()"
+    )
     done = run(tmp_path, code, *PLAN)
-    assert done.returncode == 0 and done.stderr.strip() == "True", done.stderr
+    assert done.returncode == 0 and done.stderr.strip() == "True 100000", done.stderr
     assert "wrote out/segments.parquet" in done.stdout
     refused = run(tmp_path, code, "plan", "missing.csv", "-r", "paper6")
-    assert refused.returncode == 1 and refused.stderr.splitlines()[-1] == "True", refused.stderr
+    assert refused.returncode == 1 and refused.stderr.splitlines()[-1] == "True 100000", refused.stderr
