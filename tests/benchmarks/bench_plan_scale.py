@@ -10,7 +10,7 @@ command on an earlier commit (`--baseline`, default main) in the same run. Both 
 compiled to bytecode, as installed. Each round runs this checkout, the baseline and ruckig once
 (`--repeats` rounds, interleaved, so that a busy spell of a shared machine falls on all three);
 CPU seconds (user + system) of each one's best round; the ratio is ptp_tui / ruckig (< 1: ptp_tui
-is faster).
+is faster), and the paired ratio the median of the rounds' own ratios (a busy spell moves it less).
 
     python tests/benchmarks/bench_plan_scale.py [--repeats 3] [--baseline REF] [--json PATH]
 """
@@ -75,13 +75,15 @@ def main() -> None:
                 "ptp_tui_cpu_s": new["cpu"], "ptp_tui_wall_s": new["wall"], "peak_rss_mib": new["rss_mib"],
                 "segments_mb": size, "baseline_segments_mb": base_size,
                 "ruckig_loop_cpu_s": peer, "ratio_to_ruckig": new["cpu"] / peer,
+                "paired_ratio": float(np.median([r["cpu"] / p for r, p in zip(news, peers)])),
                 "baseline_cpu_s": base["cpu"] if base else None,
                 "speed-up": base["cpu"] / new["cpu"] if base else None,
             })
             print(rows[-1], flush=True)
     columns = {"command": "", "segments": ",", "ptp_tui_cpu_s": ".2f", "ptp_tui_wall_s": ".2f", "peak_rss_mib": ".0f",
                "segments_mb": ".1f", "baseline_segments_mb": ".1f",
-               "ruckig_loop_cpu_s": ".2f", "ratio_to_ruckig": ".2f", "baseline_cpu_s": ".2f", "speed-up": ".1f"}
+               "ruckig_loop_cpu_s": ".2f", "ratio_to_ruckig": ".2f", "paired_ratio": ".2f", "baseline_cpu_s": ".2f",
+               "speed-up": ".1f"}
     title = f"ptp plan, whole process, against ruckig's Python loop and {args.baseline} (CPU s, best of {args.repeats} interleaved rounds)"
     report("plan_scale", title, rows, columns, {"baseline": args.baseline}, args.json)
 
