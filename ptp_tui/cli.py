@@ -7,6 +7,7 @@ so `ptp --help` and `ptp plan` start fast.
 from __future__ import annotations
 
 import contextlib
+import gc
 import json
 import math
 import os
@@ -19,6 +20,7 @@ from typer.core import TyperGroup
 
 from ptp_tui import __version__
 from ptp_tui.cli_errors import error_line, fail, guarded, state
+from ptp_tui.cli_values import quicken
 from ptp_tui.errors import PtpError
 from ptp_tui.export_commands import export, plot
 from ptp_tui.names import ACCEL_NAMES, BLEND_NAMES, METHOD_NAMES
@@ -37,6 +39,7 @@ class PtpGroup(TyperGroup):
     def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
         head = args[: args.index("--")] if "--" in args else args
         state["debug"] = "--debug" in head
+        quicken(self)  # the group's own options (typer adds some after __init__)
         with one_line_usage_errors(ctx):
             return super().parse_args(ctx, [a for a in head if a != "--debug"] + args[len(head):])
 
@@ -61,9 +64,10 @@ def one_line_usage_errors(ctx: Any) -> Iterator[None]:
 
 def name_values(commands: Any) -> None:
     """Every option's value named by its parameter (ROBOT, not <str>), every argument by its name alone (TARGETS,
-    not TARGETS <list[str]>), in sub-groups (`ptp robot ...`) too."""
+    not TARGETS <list[str]>), in sub-groups (`ptp robot ...`) too; plain values are converted without pydantic."""
     for command in commands:
         name_values(getattr(command, "commands", {}).values())
+        quicken(command)
         for param in command.params:
             if param.param_type_name == "argument":
                 param.display_type_rich = lambda ctx: None  # typer's argument help shows the Python type
@@ -633,6 +637,9 @@ def main() -> None:
     """Console entry point."""
     # numpy's BLAS starts a thread per core at import, 0.03 s of CPU; ptp's linear algebra is on 6 x 6 matrices
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # A command makes most of its objects once, importing modules: the collector walked them after every 700 new
+    # objects, 0.05 s of a 1.2 s plan. After 100,000 it still runs in a long TUI session or batch, MBs apart.
+    gc.set_threshold(100_000, 10, 10)
     try:
         app(prog_name="ptp")  # the same usage lines and completion variable under python -m ptp_tui
     except KeyboardInterrupt:
@@ -643,3 +650,5 @@ def main() -> None:
             raise
         error_line(f"internal error ({type(exc).__name__}: {exc}); rerun with --debug and report it")
         sys.exit(1)
+    finally:  # what is left goes with the process: Python's collections at exit would walk it, 0.07 to 0.1 s
+        gc.freeze()
