@@ -112,6 +112,13 @@ def names_at(names: tuple[str, ...], index: np.ndarray) -> pl.Series:
     return pl.Series([*names, None], dtype=NAME)[np.where(index >= 0, index, len(names))]
 
 
+def owned(names: tuple[str, ...], rows: np.ndarray) -> pl.Series | pl.Expr:
+    """A NAME column of consecutive blocks of `rows` rows, the i-th named names[i]; for one block a constant()."""
+    if len(names) == 1:
+        return constant(names[0], NAME)
+    return names_at(names, np.repeat(np.arange(len(names)), rows))
+
+
 def run_columns(run: dict[str, Any] | None) -> dict[str, pl.Expr]:
     """The RUN_COLUMNS of `run` (null where it lacks one), repeated on every row."""
     return {col: constant((run or {}).get(col), dtype) for col, dtype in RUN_COLUMNS.items()}
@@ -176,33 +183,48 @@ def run_parameters(
 
 def segments_frame(traj: Trajectory, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
     """One row per segment and joint: displacements, limits, scale factors, the exact profile and `run`'s parameters."""
-    if isinstance(traj, ContinuousTrajectory):
-        return continuous_segments_frame(traj, source, run)
-    n_s, n_j = traj.dsf.shape
-    moving = traj.max_joint >= 0
-    limiting = np.where(moving[:, None], traj.limiting_joints, -1)
-    factors = traj.operational_factors
-    p = traj.profiles
+    return segments_frames([(source, traj)], run)
+
+
+def segments_frames(planned: list[tuple[str, Motion]], run: dict[str, Any] | None = None) -> pl.DataFrame:
+    """The segments rows of many (source, trajectory) pairs in one frame, in their order: polars costs about a
+    millisecond a frame, most of a small input's rows, so a batch frames a part's inputs together. Continuous
+    trajectories, and point-to-point ones of other joints, are framed one by one."""
+    trajs = [traj for _, traj in planned]
+    if len(planned) > 1 and (any(isinstance(t, ContinuousTrajectory) for t in trajs) or len({t.joint_names for t in trajs}) > 1):
+        return pl.concat([segments_frames([one], run) for one in planned])
+    if isinstance(trajs[0], ContinuousTrajectory):
+        return continuous_segments_frame(trajs[0], planned[0][0], run)
+    names, n_j = trajs[0].joint_names, len(trajs[0].joint_names)
+    sizes = np.array([t.dsf.shape[0] for t in trajs])
+
+    def joined(part: Callable[[Trajectory], np.ndarray]) -> np.ndarray:
+        return np.concatenate([part(t) for t in trajs])
+
+    limiting = joined(lambda t: np.where((t.max_joint >= 0)[:, None], t.limiting_joints, -1))
+    factors = joined(lambda t: t.operational_factors)
     each = {  # per segment, repeated on its joints' rows below
-        "segment": np.arange(1, n_s + 1, dtype=np.int32),
+        "segment": joined(lambda t: np.arange(1, t.dsf.shape[0] + 1, dtype=np.int32)),
         "vsf_o": factors[:, 0], "asf_o": factors[:, 1], "jsf_o": factors[:, 2],
-        "max_joint": names_at(traj.joint_names, traj.max_joint),
-        "v_limited_by": names_at(traj.joint_names, limiting[:, 0]),
-        "a_limited_by": names_at(traj.joint_names, limiting[:, 1]),
-        "j_limited_by": names_at(traj.joint_names, limiting[:, 2]),
-        "planned_velocity": traj.planned.velocity[:, 0], "planned_acceleration": traj.planned.acceleration[:, 0],
-        "start_time": traj.start_times, "duration": p.duration,
-        **{col: getattr(p, field) for field, col in PROFILE_COLUMNS.items()},
+        "max_joint": names_at(names, joined(lambda t: t.max_joint)),
+        "v_limited_by": names_at(names, limiting[:, 0]),
+        "a_limited_by": names_at(names, limiting[:, 1]),
+        "j_limited_by": names_at(names, limiting[:, 2]),
+        "planned_velocity": joined(lambda t: t.planned.velocity[:, 0]),
+        "planned_acceleration": joined(lambda t: t.planned.acceleration[:, 0]),
+        "start_time": joined(lambda t: t.start_times), "duration": joined(lambda t: t.profiles.duration),
+        **{col: joined(lambda t, f=field: getattr(t.profiles, f)) for field, col in PROFILE_COLUMNS.items()},
     }
     data = {
-        "source": constant(source, NAME), "method": constant(traj.method, NAME),
-        "joint": names_at(traj.joint_names, np.tile(np.arange(n_j), n_s)),
-        "joint_index": np.tile(np.arange(n_j, dtype=np.int32), n_s),
-        "q_start": traj.waypoints[:-1].ravel(), "q_end": traj.waypoints[1:].ravel(),
-        "displacement": traj.displacement.ravel(), "dsf": traj.dsf.ravel(),
-        "v_limit": traj.limits.velocity.ravel(), "a_limit": traj.limits.acceleration.ravel(),
-        "j_limit": traj.limits.jerk.ravel(),
-        "vsf": traj.vsf.ravel(), "asf": traj.asf.ravel(), "jsf": traj.jsf.ravel(),
+        "source": owned(tuple(source for source, _ in planned), sizes * n_j),
+        "method": owned(tuple(t.method for t in trajs), sizes * n_j),
+        "joint": names_at(names, np.tile(np.arange(n_j), sizes.sum())),
+        "joint_index": np.tile(np.arange(n_j, dtype=np.int32), sizes.sum()),
+        "q_start": joined(lambda t: t.waypoints[:-1].ravel()), "q_end": joined(lambda t: t.waypoints[1:].ravel()),
+        "displacement": joined(lambda t: t.displacement.ravel()), "dsf": joined(lambda t: t.dsf.ravel()),
+        "v_limit": joined(lambda t: t.limits.velocity.ravel()), "a_limit": joined(lambda t: t.limits.acceleration.ravel()),
+        "j_limit": joined(lambda t: t.limits.jerk.ravel()),
+        "vsf": joined(lambda t: t.vsf.ravel()), "asf": joined(lambda t: t.asf.ravel()), "jsf": joined(lambda t: t.jsf.ravel()),
         **per_row(each, n_j),
         **run_columns(run),
         **{col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()},
@@ -455,22 +477,33 @@ VERIFY_SCHEMA = {
 
 def verify_frame(report: Any, source: str, run: dict[str, Any] | None = None) -> pl.DataFrame:
     """A `verify.VerifyReport` as rows by segment, joint and quantity: worst value, limit, utilisation, time, pass."""
+    return verify_frames([(source, report)], run)
+
+
+def verify_frames(reports: list[tuple[str, Any]], run: dict[str, Any] | None = None) -> pl.DataFrame:
+    """The rows of many (source, report) pairs in one frame, in their order (as segments_frames, one frame a part);
+    reports of other joints or checks are framed one by one."""
     from ptp_tui.verify import UNITS
 
-    n_q, n_s, n_j = report.value.shape
+    first = reports[0][1]
+    if len({(r.joint_names, r.quantities) for _, r in reports}) > 1:
+        return pl.concat([verify_frames([one], run) for one in reports])
+    n_q, n_j = first.value.shape[0], first.value.shape[2]
+    sizes = np.array([r.value.shape[1] for _, r in reports])
 
-    def flat(values: np.ndarray) -> np.ndarray:
-        return np.transpose(values, (1, 2, 0)).ravel()
+    def flat(field: str) -> np.ndarray:
+        return np.concatenate([np.transpose(getattr(r, field), (1, 2, 0)).ravel() for _, r in reports])
 
-    quantity = np.tile(np.arange(n_q), n_s * n_j)
+    quantity = np.tile(np.arange(n_q), sizes.sum() * n_j)
     data = {
-        "source": constant(source, NAME), "method": constant(report.method, NAME),
-        "segment": np.repeat(np.arange(1, n_s + 1), n_j * n_q).astype(np.int32),
-        "joint": names_at(report.joint_names, np.tile(np.repeat(np.arange(n_j), n_q), n_s)),
-        "quantity": names_at(report.quantities, quantity),
-        "unit": names_at(tuple(UNITS[q] for q in report.quantities), quantity),
-        "value": flat(report.value), "limit": flat(report.limit), "utilisation": flat(report.utilisation),
-        "time": flat(report.time), "passed": flat(report.passed),
+        "source": owned(tuple(source for source, _ in reports), sizes * n_j * n_q),
+        "method": owned(tuple(r.method for _, r in reports), sizes * n_j * n_q),
+        "segment": np.concatenate([np.repeat(np.arange(1, n_s + 1), n_j * n_q) for n_s in sizes]).astype(np.int32),
+        "joint": names_at(first.joint_names, np.tile(np.repeat(np.arange(n_j), n_q), sizes.sum())),
+        "quantity": names_at(first.quantities, quantity),
+        "unit": names_at(tuple(UNITS[q] for q in first.quantities), quantity),
+        "value": flat("value"), "limit": flat("limit"), "utilisation": flat("utilisation"),
+        "time": flat("time"), "passed": flat("passed"),
     }
     data.update(run_columns(run))
     return framed(data, VERIFY_SCHEMA)

@@ -20,11 +20,19 @@ from ptp_tui.dataset import HASH_KEY, RUNS_KEY, TABLES, held, read_json_key, tab
 
 @dataclass(frozen=True)
 class Planned:
-    """One input planned and ready to write: its content hash, its runs rows, and its frame of each table."""
+    """One input planned and ready to write: its content hash, its runs rows, its samples frame (None at rate 0),
+    and its trajectories and verification reports, framed with its part's other inputs when the part is written."""
 
     key: str
     rows: tuple[dict[str, Any], ...]
-    frames: dict[str, Any]  # table -> polars DataFrame
+    samples: Any  # polars DataFrame or None
+    motions: tuple[Any, ...]
+    reports: tuple[Any, ...]  # empty without verification
+    run: dict[str, Any]
+
+    def holds(self, table: str) -> bool:
+        """Whether this input has rows in `table`."""
+        return {"samples": self.samples is not None, "verify": bool(self.reports), "segments": True}[table]
 
 
 @dataclass(frozen=True)
@@ -72,14 +80,13 @@ def write_part(
     old = {table: old_rows(paths[table], kept & set(state.hashes[table])) for table in TABLES}
     if old["segments"] is None:
         kept = set()  # their segments are lost: none of their rows is kept
-    frames, own = {}, {}
+    frames, own, fresh = {}, {}, fresh_frames(planned)
     for table in TABLES:
         keep = {s: k for s, k in state.hashes[table].items() if s in kept and old[table] is not None}
         rows = old[table] if keep else []
-        fresh = [p.frames[table] for p in planned.values() if table in p.frames]
-        hashes = {**keep, **{s: p.key for s, p in planned.items() if table in p.frames}}
+        hashes = {**keep, **{s: p.key for s, p in planned.items() if p.holds(table)}}
         if hashes:
-            frames[paths[table]] = pl.concat([*rows, *fresh]).sort("source", maintain_order=True)
+            frames[paths[table]] = pl.concat([*rows, *fresh[table]]).sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
         runs = {**{s: state.runs[s] for s in kept if s in state.runs}, **{s: list(p.rows) for s, p in planned.items()}}
@@ -89,6 +96,21 @@ def write_part(
     for path in paths.values():
         if path not in frames:
             path.unlink(missing_ok=True)  # no input needs it any more
+
+
+def fresh_frames(planned: dict[str, Planned]) -> dict[str, list[Any]]:
+    """The planned inputs' rows by table: each one's samples, and the segments and the verify rows of all of them
+    in one frame each (a frame an input cost more than its rows)."""
+    from ptp_tui.results import segments_frames, verify_frames
+
+    run = next(iter(planned.values())).run if planned else None
+    motions = [(source, m) for source, p in planned.items() for m in p.motions]
+    reports = [(source, r) for source, p in planned.items() for r in p.reports]
+    return {
+        "samples": [p.samples for p in planned.values() if p.samples is not None],
+        "verify": [verify_frames(reports, run)] if reports else [],
+        "segments": [segments_frames(motions, run)] if motions else [],
+    }
 
 
 def old_rows(path: Path, sources: set[str]) -> list[Any] | None:

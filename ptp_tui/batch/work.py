@@ -151,14 +151,14 @@ def error_message(exc: Exception, path: Path) -> str:
 
 
 def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = None) -> Planned:
-    """Plan (and verify) every method on one input: its runs rows and its frame of each table.
+    """Plan (and verify) every method on one input: its runs rows and what to write of it (parts.Planned).
 
     A method that cannot plan the input, or whose verification fails, is an error row, so a rerun plans
     it again; the methods that planned are written all the same (verify.parquet says where one fails)."""
     import polars as pl
 
     from ptp_tui.pipeline import verify_runs
-    from ptp_tui.results import samples_frame, segments_frame, verify_frame
+    from ptp_tui.results import samples_frame
     from ptp_tui.waypoints import read_waypoints
 
     job = batch.job
@@ -185,7 +185,7 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
     if failure is not None and not planned:
         raise failure
     trajs = list(planned.values())
-    frames = {"samples": pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs])} if job.rate > 0 else {}
+    samples = pl.concat([samples_frame(t, job.rate, item.source, robot) for t in trajs]) if job.rate > 0 else None
     reports = verify_runs(robot, trajs, job.options) if job.verify else []
     for method, report in zip(planned, reports):
         rows[method]["verified"] = report.ok
@@ -194,10 +194,7 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
 
             worst = format_violation(report.violations()[0])
             rows[method].update(status="error", error=f"{method}: verification failed: {worst}")
-    if reports:
-        frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
-    frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
-    return Planned(key, tuple(rows[m] for m in job.methods), frames)
+    return Planned(key, tuple(rows[m] for m in job.methods), samples, tuple(trajs), tuple(reports), batch.run)
 
 
 def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:
