@@ -251,9 +251,22 @@ def _padded(limit: np.ndarray, n_seg: int, n_j: int) -> np.ndarray:
 
 def _ratio(x: np.ndarray, limit: np.ndarray) -> tuple[np.ndarray, ...]:
     """Value, limit and utilisation |x| / limit of a symmetric limit."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         use = np.where(x == 0.0, 0.0, np.abs(x) / limit)
     return x, limit, use
+
+
+def _use_by_joint(x: np.ndarray, limit: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """The utilisation _ratio gives, each sample against its segment's `limit` row (`counts` samples a segment), laid
+    out joint by joint (n_joints, n_samples), each joint's samples contiguous for a fast argmax: three passes over
+    the samples, and a limit the same on every segment (rated torque) is not repeated for each."""
+    use = np.abs(x.T, order="C")
+    per_sample = limit[:1].T if (limit == limit[:1]).all() else np.repeat(limit.T, counts, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        np.divide(use, per_sample, out=use)
+    if not (limit > 0.0).all():  # 0 / 0 or 0 / NaN: a joint at rest uses none of any limit, as in _ratio
+        use[x.T == 0.0] = 0.0
+    return use
 
 
 def _position_use(q: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -298,10 +311,9 @@ def _sample_peaks(
     for first, end in _chunks(starts, CHUNK):
         a, b = int(starts[first]), int(starts[end])
         counts = np.diff(starts[first : end + 1])
-        scores = [_position_use(q[a:b], *bounds)]
-        scores += [_ratio(x[a:b], np.repeat(limit[first:end], counts, axis=0))[2] for x, limit in samples.values()]
-        for check, score in enumerate(scores):
-            by_joint = np.ascontiguousarray(score.T)  # each joint's samples contiguous: a fast argmax
+        scores = [np.ascontiguousarray(_position_use(q[a:b], *bounds).T)]
+        scores += [_use_by_joint(x[a:b], limit[first:end], counts) for x, limit in samples.values()]
+        for check, by_joint in enumerate(scores):
             for k in range(first, end):
                 if starts[k + 1] > starts[k]:
                     best[check, k] = starts[k] + by_joint[:, starts[k] - a : starts[k + 1] - a].argmax(axis=1)
