@@ -75,15 +75,29 @@ def rnea(c: Chain, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray
     return tau.T
 
 
+def compiled(**options: Any) -> Any:
+    """numba.njit, its machine code cached on disk where numba finds a writable folder (beside this file, or the
+    user's cache folder, $NUMBA_CACHE_DIR); with none (a read-only install and no writable home) it compiles
+    afresh in each process, a few seconds once, rather than fail."""
+
+    def wrap(function: Any) -> Any:
+        try:
+            return numba.njit(cache=True, **options)(function)
+        except RuntimeError:  # numba's "cannot cache function ...: no locator available for file ..."
+            return numba.njit(**options)(function)
+
+    return wrap
+
+
 BLOCK = 512  # samples worked on together: every joint's state for them stays in cache
 
 
-@numba.njit(cache=True, inline="always")
+@compiled(inline="always")
 def _cross(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> tuple[float, float, float]:
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@numba.njit(cache=True)
+@compiled()
 def _rnea(parent, rotation, translation, axis, prismatic, mass, com, inertia, armature, gravity,  # noqa: ANN001, ANN202
           cos, sin, slide, qd, qdd, tau):
     """The recursion, BLOCK samples at a time: velocities and accelerations out from the base, forces back in.
@@ -123,7 +137,7 @@ def _rnea(parent, rotation, translation, axis, prismatic, mass, com, inertia, ar
     return tau
 
 
-@numba.njit(cache=True)
+@compiled()
 def _transform(ro, tr, u, cos, sin, slide, r, p):  # noqa: ANN001, ANN202
     """R = placement Rodrigues(u, q) (c I + s [u]x + (1 - c) u u^T); p = placement + placement u x (prismatic)."""
     u0, u1, u2 = u
@@ -142,7 +156,7 @@ def _transform(ro, tr, u, cos, sin, slide, r, p):  # noqa: ANN001, ANN202
         p[0, s], p[1, s], p[2, s] = t0 + s0 * slide[s], t1 + s1 * slide[s], t2 + s2 * slide[s]
 
 
-@numba.njit(cache=True)
+@compiled()
 def _turned(r, pw, u, rate, w):  # noqa: ANN001, ANN202
     """w = R^T pw + u rate: an angular quantity of the parent in this frame, plus the joint's own."""
     u0, u1, u2 = u
@@ -152,7 +166,7 @@ def _turned(r, pw, u, rate, w):  # noqa: ANN001, ANN202
         w[2, s] = r[2, s] * pw[0, s] + r[5, s] * pw[1, s] + r[8, s] * pw[2, s] + u2 * rate[s]
 
 
-@numba.njit(cache=True)
+@compiled()
 def _moved(r, p, pw, pv, u, rate, v):  # noqa: ANN001, ANN202
     """v = R^T (pv - p x pw) + u rate: a linear quantity of the parent in this frame, plus the joint's own."""
     u0, u1, u2 = u
@@ -164,7 +178,7 @@ def _moved(r, p, pw, pv, u, rate, v):  # noqa: ANN001, ANN202
         v[2, s] = r[2, s] * x0 + r[5, s] * x1 + r[8, s] * x2 + u2 * rate[s]
 
 
-@numba.njit(cache=True)
+@compiled()
 def _bias(x, u, rate, a):  # noqa: ANN001, ANN202
     """a += (x x u) rate: the joint's motion seen from the moving frame (v x S qd)."""
     u0, u1, u2 = u
@@ -175,7 +189,7 @@ def _bias(x, u, rate, a):  # noqa: ANN001, ANN202
         a[2, s] += c2 * rate[s]
 
 
-@numba.njit(cache=True)
+@compiled()
 def _force(mi, c, g, w, v, dw, dv, f, m):  # noqa: ANN001, ANN202
     """f = I a + v x* (I v), where I (v, w) = (mass (v - c x w), Ic w + c x that)."""
     c0, c1, c2 = c
@@ -203,7 +217,7 @@ def _force(mi, c, g, w, v, dw, dv, f, m):  # noqa: ANN001, ANN202
         m[0, s], m[1, s], m[2, s] = n0 + x0 + y0, n1 + x1 + y1, n2 + x2 + y2
 
 
-@numba.njit(cache=True)
+@compiled()
 def _torque(u, pri, armature, qdd, f, m, tau):  # noqa: ANN001, ANN202
     """The joint's share of its force: S^T f, plus the motor's armature."""
     u0, u1, u2 = u
@@ -213,7 +227,7 @@ def _torque(u, pri, armature, qdd, f, m, tau):  # noqa: ANN001, ANN202
         tau[s] = (1.0 - pri) * mu + pri * fu + armature * qdd[s]
 
 
-@numba.njit(cache=True)
+@compiled()
 def _push(r, p, f, m, pf, pm, size):  # noqa: ANN001, ANN202
     """The force into the parent's frame and onto the parent's: R f, R n + p x R f."""
     for s in range(size):
