@@ -21,6 +21,10 @@ from ptp_tui.batch.work import chunks, run_chunk
 from ptp_tui.batch.workers import die_with_parent, ignore_stop_signals, stop_signals_ignored
 from ptp_tui.errors import PtpError
 
+# Dask's nannies start workers with glibc's heap trimmed at 64 KiB, so each of verification's arrays of a megabyte
+# is mapped and faulted in afresh: a third more CPU (300 UR5e inputs: 3 s more system time). A local cluster's do not.
+TRIM = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+
 
 def run_dask(
     batch: Batch, scheduler: str | None, workers: int, force: bool, fail_fast: bool, report: Callable[[Outcome], None]
@@ -34,7 +38,9 @@ def run_dask(
     task = replace(batch, inputs=())
     cluster = None
     if scheduler is None:
-        with stop_signals_ignored():  # inherited by its worker processes: no KeyboardInterrupt while they start
+        import dask
+
+        with stop_signals_ignored(), dask.config.set({TRIM: None}):  # signals: inherited by the workers as they start
             cluster = LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                 silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
