@@ -6,14 +6,17 @@ default 10,000) run as one job (proposed and reference, coupled limits, as jobs/
 single-threaded workers) and, in the same run, the `--baseline` commit (default 1f950cb, the original
 main; its files from `git archive`, local only: it has no Dask executor). Each figure is the whole
 process (start-up, the cluster and output included): inputs per CPU second (user + system of the batch
-and every process it waited for) and per wall second, and the ratio to the baseline.
+and every process it waited for) and per wall second, and the ratio to the baseline. `--code REF` measures
+that commit (git archive) instead of the working tree, which may then change while the run goes on; each
+code first runs a batch of one input, which compiles numba's cache as an install's first run does.
 
-    python tests/benchmarks/bench_fleet.py [--inputs 10000] [--repeats 1] [--baseline 1f950cb] [--json PATH]
+    python tests/benchmarks/bench_fleet.py [--inputs 10000] [--repeats 1] [--baseline 1f950cb] [--code REF] [--json PATH]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import tempfile
 from pathlib import Path
@@ -31,6 +34,7 @@ def options() -> argparse.Namespace:
     parser.add_argument("--inputs", type=int, default=10_000)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--baseline", default="1f950cb", help="git ref of the code to compare with")
+    parser.add_argument("--code", default=None, help="git ref of the code to measure (default: the working tree)")
     parser.add_argument("--json", default=None)
     return parser.parse_args()
 
@@ -51,11 +55,11 @@ def write_inputs(folder: Path, count: int) -> None:
         (folder / f"ur5e_{k:05d}.csv").write_text(f"{header}\n{rows}\n", encoding="utf-8")
 
 
-def job_file(folder: Path, name: str, verify: bool) -> Path:
+def job_file(folder: Path, name: str, verify: bool, inputs: str = "inputs/*.csv") -> Path:
     """The job over the generated inputs, into a fresh output folder."""
     path = folder / f"{name}.toml"
     path.write_text(
-        f'name = "{name}"\nrobot = "ur5e"\ninputs = ["{folder}/inputs/*.csv"]\nmethods = ["proposed", "reference"]\n'
+        f'name = "{name}"\nrobot = "ur5e"\ninputs = ["{folder}/{inputs}"]\nmethods = ["proposed", "reference"]\n'
         f'accel = "coupled"\nrate = 0.0\nverify = {str(verify).lower()}\ndegrees = false\noutput = "{folder / name}"\n'
     )
     return path
@@ -71,20 +75,29 @@ def measure(folder: Path, label: str, flags: list[str], verify: bool, repeats: i
 def main() -> None:
     args = options()
     rows = []
-    with tempfile.TemporaryDirectory(prefix="ptp-fleet-") as name, checkout(args.baseline) as old:
+    with tempfile.TemporaryDirectory(prefix="ptp-fleet-") as name, checkout(args.baseline) as old, measured(args.code) as new:
         folder = Path(name)
         write_inputs(folder / "inputs", args.inputs)
+        for label, code in (("warm-up-baseline", old), ("warm-up", new)):
+            run(["batch", str(job_file(folder, label, True, "inputs/ur5e_00000.csv"))], code)
         for verify in (True, False):
             baseline = measure(folder, "baseline", ["--workers", "1"], verify, args.repeats, old)
             base_rate = args.inputs / baseline["cpu"]
             rows.append(row(f"{args.baseline} local", verify, args.inputs, baseline, base_rate))
+            print(rows[-1], flush=True)
             for executor, flags in RUNS:
-                figures = measure(folder, executor, flags, verify, args.repeats, None)
+                figures = measure(folder, executor, flags, verify, args.repeats, new)
                 rows.append(row(executor, verify, args.inputs, figures, base_rate))
+                print(rows[-1], flush=True)
     columns = {"code": "", "verified": "", "inputs": ",d", "inputs_per_cpu_s": ".2f", "inputs_per_wall_s": ".2f",
                "ratio_per_cpu": ".2f", "rss_mib": ".0f"}
     report("bench_fleet", f"Batch of {args.inputs:,} generated UR5e inputs: inputs per CPU second", rows, columns,
            {"baseline": args.baseline}, args.json)
+
+
+def measured(ref: str | None) -> contextlib.AbstractContextManager[Path | None]:
+    """The code to measure: commit `ref`'s files, or None for the working tree."""
+    return checkout(ref) if ref else contextlib.nullcontext()
 
 
 def row(code: str, verify: bool, inputs: int, figures: dict, base_rate: float) -> dict:
