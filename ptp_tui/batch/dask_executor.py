@@ -13,6 +13,7 @@ import logging
 import os
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 from ptp_tui.batch.job import Batch
 from ptp_tui.batch.outcome import Outcome
@@ -32,19 +33,11 @@ def run_dask(
     """Every input not skipped, a chunk per task, on the cluster at `scheduler` (or a LocalCluster of `workers`
     single-threaded processes); outcomes reported as they finish. Ctrl-C or SIGTERM cancels the cluster's tasks."""
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, as_completed
     except ImportError:
         raise PtpError("--executor dask needs the distributed package: pip install 'ptp_tui[dask]'") from None
     task = replace(batch, inputs=())
-    cluster = None
-    if scheduler is None:
-        import dask
-
-        with stop_signals_ignored(), dask.config.set({TRIM: None}):  # signals: inherited by the workers as they start
-            cluster = LocalCluster(
-                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-            )  # no dashboard, and no warning of a busy dashboard port
+    cluster = local_cluster(workers) if scheduler is None else None
     try:
         client = Client(cluster or scheduler, timeout="20s")
     except OSError as exc:
@@ -70,6 +63,19 @@ def run_dask(
             if cluster is not None:
                 cluster.close()
     return outcomes, True
+
+
+def local_cluster(workers: int) -> Any:
+    """A LocalCluster of `workers` single-threaded processes, started with Ctrl-C, SIGTERM and SIGHUP ignored
+    (they inherit that), glibc's own heap trimming (TRIM), no dashboard and no warning of a busy dashboard port."""
+    import dask
+    from distributed import LocalCluster
+
+    with stop_signals_ignored(), dask.config.set({TRIM: None}):
+        return LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+            silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+        )
 
 
 def collect(done: list[Outcome], outcomes: list[Outcome], report: Callable[[Outcome], None]) -> None:
