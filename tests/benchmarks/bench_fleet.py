@@ -10,7 +10,8 @@ and every process it waited for) and per wall second, and the ratio to the basel
 that commit (git archive) instead of the working tree, which may then change while the run goes on; each
 code first runs a batch of one input, which compiles numba's cache as an install's first run does.
 
-    python tests/benchmarks/bench_fleet.py [--inputs 10000] [--repeats 1] [--baseline 1f950cb] [--code REF] [--json PATH]
+    python tests/benchmarks/bench_fleet.py [--inputs 10000] [--repeats 1] [--baseline 1f950cb] [--code REF]
+                                           [--verify both|yes|no] [--json PATH]
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ def options() -> argparse.Namespace:
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--baseline", default="1f950cb", help="git ref of the code to compare with")
     parser.add_argument("--code", default=None, help="git ref of the code to measure (default: the working tree)")
+    parser.add_argument("--verify", choices=("both", "yes", "no"), default="both", help="the verified job, the other, or both")
     parser.add_argument("--json", default=None)
     return parser.parse_args()
 
@@ -80,7 +82,7 @@ def main() -> None:
         write_inputs(folder / "inputs", args.inputs)
         for label, code in (("warm-up-baseline", old), ("warm-up", new)):
             run(["batch", str(job_file(folder, label, True, "inputs/ur5e_00000.csv"))], code)
-        for verify in (True, False):
+        for verify in {"both": (True, False), "yes": (True,), "no": (False,)}[args.verify]:
             baseline = measure(folder, "baseline", ["--workers", "1"], verify, args.repeats, old)
             base_rate = args.inputs / baseline["cpu"]
             rows.append(row(f"{args.baseline} local", verify, args.inputs, baseline, base_rate))
