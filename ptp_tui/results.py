@@ -199,7 +199,7 @@ def segments_frames(planned: list[tuple[str, Motion]], run: dict[str, Any] | Non
     sizes = np.array([t.dsf.shape[0] for t in trajs])
 
     def joined(part: Callable[[Trajectory], np.ndarray]) -> np.ndarray:
-        return np.concatenate([part(t) for t in trajs])
+        return part(trajs[0]) if len(trajs) == 1 else np.concatenate([part(t) for t in trajs])  # one: no copy
 
     limiting = joined(lambda t: np.where((t.max_joint >= 0)[:, None], t.limiting_joints, -1))
     factors = joined(lambda t: t.operational_factors)
@@ -492,7 +492,8 @@ def verify_frames(reports: list[tuple[str, Any]], run: dict[str, Any] | None = N
     sizes = np.array([r.value.shape[1] for _, r in reports])
 
     def flat(field: str) -> np.ndarray:
-        return np.concatenate([np.transpose(getattr(r, field), (1, 2, 0)).ravel() for _, r in reports])
+        parts = [np.transpose(getattr(r, field), (1, 2, 0)).ravel() for _, r in reports]
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
     quantity = np.tile(np.arange(n_q), sizes.sum() * n_j)
     data = {
