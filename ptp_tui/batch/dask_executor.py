@@ -13,6 +13,7 @@ import logging
 import os
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 from ptp_tui.batch.job import Batch
 from ptp_tui.batch.outcome import Outcome
@@ -21,6 +22,10 @@ from ptp_tui.batch.work import chunks, run_chunk
 from ptp_tui.batch.workers import die_with_parent, ignore_stop_signals, stop_signals_ignored
 from ptp_tui.errors import PtpError
 
+# Dask's nannies start workers with glibc's heap trimmed at 64 KiB, so each of verification's arrays of a megabyte
+# is mapped and faulted in afresh: a third more CPU (300 UR5e inputs: 3 s more system time). A local cluster's do not.
+TRIM = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+
 
 def run_dask(
     batch: Batch, scheduler: str | None, workers: int, force: bool, fail_fast: bool, report: Callable[[Outcome], None]
@@ -28,17 +33,11 @@ def run_dask(
     """Every input not skipped, a chunk per task, on the cluster at `scheduler` (or a LocalCluster of `workers`
     single-threaded processes); outcomes reported as they finish. Ctrl-C or SIGTERM cancels the cluster's tasks."""
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, as_completed
     except ImportError:
         raise PtpError("--executor dask needs the distributed package: pip install 'ptp_tui[dask]'") from None
     task = replace(batch, inputs=())
-    cluster = None
-    if scheduler is None:
-        with stop_signals_ignored():  # inherited by its worker processes: no KeyboardInterrupt while they start
-            cluster = LocalCluster(
-                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-            )  # no dashboard, and no warning of a busy dashboard port
+    cluster = local_cluster(workers) if scheduler is None else None
     try:
         client = Client(cluster or scheduler, timeout="20s")
     except OSError as exc:
@@ -64,6 +63,19 @@ def run_dask(
             if cluster is not None:
                 cluster.close()
     return outcomes, True
+
+
+def local_cluster(workers: int) -> Any:
+    """A LocalCluster of `workers` single-threaded processes, started with Ctrl-C, SIGTERM and SIGHUP ignored
+    (they inherit that), glibc's own heap trimming (TRIM), no dashboard and no warning of a busy dashboard port."""
+    import dask
+    from distributed import LocalCluster
+
+    with stop_signals_ignored(), dask.config.set({TRIM: None}):
+        return LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+            silence_logs=logging.ERROR, scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+        )
 
 
 def collect(done: list[Outcome], outcomes: list[Outcome], report: Callable[[Outcome], None]) -> None:
