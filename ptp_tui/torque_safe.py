@@ -79,7 +79,7 @@ def torque_safe(
         raise PtpError(f"--torque-safe re-plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
     limits = limits.per_segment(traj.n_segments, len(traj.joint_names))
     rated = np.array([j.rated_torque for j in robot.joints])
-    failing = torque_use(robot, traj, rated, (RATE, rate)) > 1.0 + TOLERANCE
+    failing = rated_use(robot, traj, rated, rate) > 1.0 + TOLERANCE
     if not failing.any():
         return TorqueSafePlan(traj, np.ones((traj.n_segments, 3)), traj.total_time)
     options = np.stack([_search(robot, traj, limits, failing, way, rated, precision) for way in WAYS])
@@ -90,7 +90,7 @@ def torque_safe(
     factors = _raise(robot, traj, limits, failing, factors, rated, precision)
     for _ in range(CONFIRMS):  # the rate grid moves with the start times: confirm on the whole result
         result = _replan(traj, limits, factors)
-        still = torque_use(robot, result, rated, (RATE, rate)) > 1.0 + TOLERANCE
+        still = rated_use(robot, result, rated, rate) > 1.0 + TOLERANCE
         if not still.any():
             return TorqueSafePlan(result, factors, traj.total_time)
         factors = np.where(still[:, None], factors * (1.0 - precision) ** np.array([1.0, 2.0, 3.0]), factors)
@@ -220,7 +220,7 @@ def torque_use(
     `rates` are the sample grids besides the per-phase samples (none: the search's quick estimate);
     with `segments`, only their samples are computed (the others report 0).
     """
-    t = check_times(traj, rates)
+    t = check_times(traj, rates) if segments is None else near_times(traj, rates, segments)
     seg = traj.segment_at(t)
     if segments is not None:
         keep = np.isin(seg, segments)
@@ -230,6 +230,15 @@ def torque_use(
         part = slice(start, start + CHUNK)
         np.maximum.at(use, seg[part], (np.abs(joint_torques(robot, traj.evaluate(t[part]))) / rated).max(axis=1))
     return use
+
+
+def near_times(traj: Trajectory | ContinuousTrajectory, rates: tuple[float, ...], segments: np.ndarray) -> np.ndarray:
+    """`check_times(traj, rates)` in and next to `segments`: each rate's grid only over their spans, not the
+    whole motion's (a few segments of a long motion are checked in their own time)."""
+    start = traj.start_times[segments]
+    end = start + traj.durations[segments]
+    spans = [np.arange(np.floor(s * r), np.ceil(e * r) + 1.0) / r for r in set(rates) if r > 0 for s, e in zip(start, end)]
+    return check_times(traj, (), times=np.concatenate([traj.phase_times(), *spans]) if spans else None)
 
 
 def _durations(traj: Trajectory, limits: SegmentLimits, factors: np.ndarray) -> np.ndarray:
@@ -288,27 +297,38 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
                            lambda state: np.inf)
 
 
-QUICK = 65  # instants per segment at which a continuous plan's torque is confirmed first (`within_rated`)
+QUICK = 65  # instants per segment at which a plan's torque is looked at first (`rated_use`)
 
 
 def within_rated(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) -> bool:
-    """Whether `traj` stays within rated torque at verification's samples (`torque_use`).
+    """Whether `traj` stays within rated torque at verification's samples (`rated_use`)."""
+    return bool(np.all(rated_use(robot, traj, rated) <= 1.0 + TOLERANCE))
 
-    Quickly first (`quick_torque_use`); verification's samples are then looked at only in the
-    segments that come within 1 - `CLEAR` of rated torque there: between the quick samples torque
-    rose at most 0.11 % of rated on a 500-waypoint UR5e plan (`tests/unit/test_continuous_speed.py`).
+
+def rated_use(robot: Robot, traj: Trajectory | ContinuousTrajectory, rated: np.ndarray, rate: float = RATE) -> np.ndarray:
+    """Per segment, the largest |torque| / rated at the quick samples and, near rated torque, verification's own.
+
+    Quickly first (`quick_torque_use`); verification's samples (`torque_use` at RATE and `rate`) are then
+    looked at only in the segments that come within 1 - `CLEAR` of rated torque there, and the larger of
+    both counts: between the quick samples torque rose at most 0.11 % of rated on a 500-waypoint UR5e
+    plan (`tests/unit/test_continuous_speed.py`, `tests/unit/test_rated_use.py`).
     """
-    quick = quick_torque_use(robot, traj, rated)
-    close = np.flatnonzero(quick > CLEAR)
-    return bool(np.all(quick <= 1.0 + TOLERANCE)) and (
-        not close.size or bool(np.all(torque_use(robot, traj, rated, (RATE,), close) <= 1.0 + TOLERANCE))
-    )
+    use = quick_torque_use(robot, traj, rated)
+    close = np.flatnonzero(use > CLEAR)
+    if close.size:
+        use[close] = np.maximum(use[close], torque_use(robot, traj, rated, (RATE, rate), close)[close])
+    return use
 
 
-def quick_torque_use(robot: Robot, traj: ContinuousTrajectory, rated: np.ndarray) -> np.ndarray:
+def quick_torque_use(robot: Robot, traj: Trajectory | ContinuousTrajectory, rated: np.ndarray) -> np.ndarray:
     """Per segment, the largest |torque| / rated at `QUICK` instants across it and both sides of every phase
-    boundary and of every velocity zero (Coulomb friction changes sign at both), (n_segments,)."""
-    edges = np.concatenate([traj.phase_times(), traj.velocity_zero_times()])
+    boundary and of every velocity zero (Coulomb friction changes sign at both), (n_segments,).
+
+    A point-to-point joint moves one way from rest to rest: its velocity is zero only at waypoints.
+    """
+    edges = traj.phase_times()
+    if isinstance(traj, ContinuousTrajectory):
+        edges = np.concatenate([edges, traj.velocity_zero_times()])
     grid = traj.start_times[:, None] + traj.durations[:, None] * np.linspace(0.0, 1.0, QUICK)
     t = np.unique(np.clip(np.concatenate([grid.ravel(), edges - EDGE, edges + EDGE]), 0.0, traj.total_time))
     use = np.zeros(traj.n_segments)
