@@ -89,7 +89,9 @@ def integrate(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, t: np.ndarray, j: 
     """
 
     def run(first: np.ndarray, steps: np.ndarray) -> np.ndarray:
-        return np.cumsum(np.concatenate([np.broadcast_to(first, steps.shape[:-1])[..., None], steps], axis=-1), axis=-1)
+        out = np.empty(steps.shape[:-1] + (steps.shape[-1] + 1,))
+        out[..., 0], out[..., 1:] = first, steps
+        return np.cumsum(out, axis=-1, out=out)
 
     times = run(np.zeros(t.shape[:-1]), t)
     a = run(a0, t * j)
@@ -117,11 +119,13 @@ class Peaks:
         )
 
 
-def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray) -> Peaks:
+def peaks(
+    p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndarray, zeros: list[np.ndarray] | None = None
+) -> Peaks:
     """Exact extremes over phases (…, m) given each phase's start state, duration and jerk.
 
     |a| peaks at phase ends; |v| also where a crosses zero inside a phase; q also where
-    v crosses zero inside a phase (roots of a quadratic).
+    v crosses zero inside a phase (roots of a quadratic; `velocity_zeros` of these phases, if known).
     """
     live = t > 0.0
 
@@ -135,7 +139,7 @@ def peaks(p: np.ndarray, v: np.ndarray, a: np.ndarray, t: np.ndarray, j: np.ndar
     inside = live & (turn > 0.0) & (turn < t)
     v_turn = np.where(inside, np.abs(state(np.where(inside, turn, 0.0))[1]), 0.0)
     qs = [p, np.where(live, q_end, p)]
-    for r in velocity_zeros(v, a, t, j):
+    for r in velocity_zeros(v, a, t, j) if zeros is None else zeros:
         ok = ~np.isnan(r)
         qs.append(np.where(ok, state(np.where(ok, r, 0.0))[0], p))
     q_all = np.stack(qs, axis=-1)

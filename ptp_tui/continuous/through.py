@@ -17,12 +17,13 @@ in closed form before it is accepted.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable
 
 import numpy as np
 
 from ptp_tui.continuous.motion import (
-    ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
+    ContinuousTrajectory, Motions, Peaks, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
 )
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 
@@ -72,15 +73,33 @@ class Piece:
     def duration(self) -> float:
         return float(self.motion.duration[0])
 
+    @cached_property
+    def phases(self) -> tuple[np.ndarray, ...]:
+        """Start position, velocity and acceleration of every phase, each (n_joints, 7)."""
+        return tuple(x[0, :, :-1] for x in self.motion.phase_states[1:])
+
+    @cached_property
+    def zeros(self) -> list[np.ndarray]:
+        """`velocity_zeros` of every phase: where a joint's Coulomb friction changes sign."""
+        _, v, a = self.phases
+        return velocity_zeros(v, a, self.motion.t[0], self.motion.j[0])
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """Every phase boundary of every joint and both sides of every velocity zero, in the motion's time."""
+        times = self.motion.phase_states[0][0]
+        around = np.concatenate([(times[:, :-1] + r)[~np.isnan(r)] for r in self.zeros]) + np.array([[-AROUND], [AROUND]])
+        return np.concatenate([times.ravel(), around.ravel()])
+
+    def peaks(self) -> Peaks:
+        """The motion's exact extremes per joint."""
+        return peaks(*self.phases, self.motion.t[0], self.motion.j[0], self.zeros)
+
     def samples(self, count: int) -> State:
         """The motion at every phase boundary of every joint, both sides of every velocity zero (where
         Coulomb friction changes sign) and `count` instants between."""
-        m = self.motion
-        times, _, v, a = (x[0] for x in m.phase_states)
-        zeros = [(times[:, :-1] + r)[~np.isnan(r)] for r in velocity_zeros(v[:, :-1], a[:, :-1], m.t[0], m.j[0])]
-        around = np.concatenate(zeros) + np.array([[-AROUND], [AROUND]])
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), times.ravel(), around.ravel()]))
-        return State(*m.at(0, np.clip(tau, 0.0, self.duration)))
+        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), self.edges]))
+        return State(*self.motion.at(0, np.clip(tau, 0.0, self.duration)))
 
 
 class SegmentSolver:
@@ -139,12 +158,10 @@ class SegmentSolver:
         motion = exact_motion(start, self.out.duration, t, np.array([p.j for p in profiles]), end)
         if motion is None:
             return None
-        _, p, v, a = (x[0] for x in motion.phase_states)
-        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, motion.j[0])
-        limits = tuple(x[k] for x in self.limits.quantities())
-        if not found.within(limits, self.low, self.high).all():
-            return None
         piece = Piece(motion)
+        limits = tuple(x[k] for x in self.limits.quantities())
+        if not piece.peaks().within(limits, self.low, self.high).all():
+            return None
         return piece if self.approves(piece) else None
 
     def approves(self, piece: Piece) -> bool:
