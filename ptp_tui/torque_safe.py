@@ -294,7 +294,7 @@ def plan_on_robot(robot: Robot, positions: np.ndarray, limits: SegmentLimits, bl
         if within_rated(robot, traj, rated):
             return traj
     return plan_continuous(positions, limits, robot.joint_names, robot.position_limits, blend, zone, safe.trajectory,
-                           lambda state: np.inf)
+                           lambda state: np.full(len(state.q), np.inf))
 
 
 QUICK = 65  # instants per segment at which a plan's torque is looked at first (`rated_use`)
@@ -337,11 +337,11 @@ def quick_torque_use(robot: Robot, traj: Trajectory | ContinuousTrajectory, rate
     return use
 
 
-def torque_usage(robot: Robot, share: float) -> Callable[[State], float]:
-    """The largest share of `share` x rated torque any joint's inverse-dynamics torque (with friction) uses."""
+def torque_usage(robot: Robot, share: float) -> Callable[[State], np.ndarray]:
+    """Per sample, the largest share of `share` x rated torque any joint's inverse-dynamics torque (with friction) uses."""
     allowed = share * np.array([j.rated_torque for j in robot.joints])
 
-    def usage(state: State) -> float:
-        return float(np.max(np.abs(joint_torques(robot, state)) / allowed, initial=0.0))
+    def usage(state: State) -> np.ndarray:
+        return (np.abs(joint_torques(robot, state)) / allowed).max(axis=1)
 
     return usage

@@ -44,6 +44,17 @@ class Motions:
         return self.start + self.duration
 
     @cached_property
+    def zeros(self) -> list[np.ndarray]:
+        """`velocity_zeros` of every phase, each (n_seg, n_joints, 7): where a joint's velocity changes sign."""
+        _, _, v, a = self.phase_states
+        return velocity_zeros(v[..., :-1], a[..., :-1], self.t, self.j)
+
+    def peaks(self) -> Peaks:
+        """Exact extremes of every segment's motion, per segment and joint."""
+        _, p, v, a = self.phase_states
+        return peaks(p[..., :-1], v[..., :-1], a[..., :-1], self.t, self.j, self.zeros)
+
+    @cached_property
     def padded(self) -> tuple[np.ndarray, np.ndarray]:
         """Phase durations and jerks with an 8th phase after the last: endless, at zero jerk."""
         pad = self.t.shape[:-1] + (1,)

@@ -17,15 +17,13 @@ in closed form before it is accepted.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Callable
 
 import numpy as np
 
-from ptp_tui.continuous.motion import (
-    ContinuousTrajectory, Motions, Peaks, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
-)
-from ptp_tui.planner import SegmentLimits, State, Trajectory
+from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, integrate, point_to_point_motions, rest_motions
+from ptp_tui.continuous.usage import Usage, approved, segment_samples
+from ptp_tui.planner import SegmentLimits, Trajectory
 
 MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
 EPS = 1e-12  # s: smallest change of time the search counts as a gain
@@ -33,27 +31,10 @@ SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's 
 GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
-COARSE = 33  # instants per segment at which a `usage` check (torque) first sees a candidate motion
-SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
-AROUND = 1e-9  # s: the check's samples on both sides of a velocity zero
-CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
 PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
-Usage = Callable[[State], float]  # the largest share of its allowance a motion uses at its samples; 1 or less passes
-
-
-def approved(usage: Usage | None, states: Callable[[int], State]) -> bool:
-    """Whether `usage` passes a motion seen at `states(n)` (n instants across it, and its phase boundaries).
-
-    First at `COARSE` instants; a usage clear of the limit (at most `CLEAR`) passes, one over it
-    fails, and in between the motion is looked at again at `SAMPLES` instants, which include the
-    coarse ones. What is kept is confirmed at verification's samples above this package.
-    """
-    if usage is None:
-        return True
-    coarse = usage(states(COARSE))
-    return coarse <= CLEAR or (coarse <= 1.0 and usage(states(SAMPLES)) <= 1.0)
+Segment = tuple[int, PassingState, PassingState]  # a segment's index and the states it runs between
 
 
 @dataclass(frozen=True)
@@ -73,40 +54,12 @@ class Piece:
     def duration(self) -> float:
         return float(self.motion.duration[0])
 
-    @cached_property
-    def phases(self) -> tuple[np.ndarray, ...]:
-        """Start position, velocity and acceleration of every phase, each (n_joints, 7)."""
-        return tuple(x[0, :, :-1] for x in self.motion.phase_states[1:])
-
-    @cached_property
-    def zeros(self) -> list[np.ndarray]:
-        """`velocity_zeros` of every phase: where a joint's Coulomb friction changes sign."""
-        _, v, a = self.phases
-        return velocity_zeros(v, a, self.motion.t[0], self.motion.j[0])
-
-    @cached_property
-    def edges(self) -> np.ndarray:
-        """Every phase boundary of every joint and both sides of every velocity zero, in the motion's time."""
-        times = self.motion.phase_states[0][0]
-        around = np.concatenate([(times[:, :-1] + r)[~np.isnan(r)] for r in self.zeros]) + np.array([[-AROUND], [AROUND]])
-        return np.concatenate([times.ravel(), around.ravel()])
-
-    def peaks(self) -> Peaks:
-        """The motion's exact extremes per joint."""
-        return peaks(*self.phases, self.motion.t[0], self.motion.j[0], self.zeros)
-
-    def samples(self, count: int) -> State:
-        """The motion at every phase boundary of every joint, both sides of every velocity zero (where
-        Coulomb friction changes sign) and `count` instants between."""
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), self.edges]))
-        return State(*self.motion.at(0, np.clip(tau, 0.0, self.duration)))
-
 
 class SegmentSolver:
     """Time-optimal synchronised jerk-limited motions of single segments between passing states (ruckig).
 
-    `duration` is cheap and used by the search; `piece` also corrects the motion to end
-    exactly on its target and checks it against the real limits and the position limits.
+    `duration` is cheap and used by the search; `pieces` also corrects the motions to end
+    exactly on their targets and checks them against the real limits, the position limits and `usage`.
     """
 
     def __init__(
@@ -149,24 +102,30 @@ class SegmentSolver:
         """Each joint's own minimum duration in the last solved segment (the largest bounds the segment)."""
         return np.array(self.out.independent_min_durations)
 
-    def piece(self, k: int, start: PassingState, end: PassingState) -> Piece | None:
-        """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
-        if not self.solve(k, start, end):
-            return None
-        profiles = self.out.profiles[0]
-        t = without_slivers(np.array([p.t for p in profiles]))
-        motion = exact_motion(start, self.out.duration, t, np.array([p.j for p in profiles]), end)
-        if motion is None:
-            return None
-        piece = Piece(motion)
-        limits = tuple(x[k] for x in self.limits.quantities())
-        if not piece.peaks().within(limits, self.low, self.high).all():
-            return None
-        return piece if self.approves(piece) else None
+    def pieces(self, segments: list[Segment]) -> tuple[Motions, np.ndarray] | None:
+        """The exact, checked motions of the segments (one `Motions`, each from 0) and their joints' own
+        minimum durations (n, n_joints); None if any breaks a limit or fails the usage check.
 
-    def approves(self, piece: Piece) -> bool:
-        """Whether the `usage` check (if any) passes the piece's motion."""
-        return approved(self.usage, piece.samples)
+        All are checked at once, each on its own motion: one look costs about what one segment's does.
+        """
+        solved = []
+        for k, start, end in segments:
+            if not self.solve(k, start, end):
+                return None
+            profiles = self.out.profiles[0]
+            phases = [np.array([p.t for p in profiles]), np.array([p.j for p in profiles])]
+            solved.append((self.out.duration, *phases, self.own_durations()))
+        duration, t, j, own = (np.array(x) for x in zip(*solved))
+        t = without_slivers(t.reshape(-1, t.shape[-1])).reshape(t.shape)
+        start, end = (tuple(np.array(x) for x in zip(*states)) for states in zip(*(s[1:] for s in segments)))
+        motions = exact_motion(start, duration, t, j, end)
+        if motions is None:
+            return None
+        rows = np.array([k for k, _, _ in segments])
+        if not motions.peaks().within(tuple(x[rows] for x in self.limits.quantities()), self.low, self.high).all():
+            return None
+        checked = approved(self.usage, lambda count, which: segment_samples(motions, count, which), len(rows))
+        return (motions, own) if checked.all() else None
 
 
 def without_slivers(t: np.ndarray) -> np.ndarray:
@@ -182,26 +141,29 @@ def without_slivers(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def exact_motion(start: PassingState, duration: float, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
-    """The motion of phases `t` from `start` with jerks `j` changed as little as possible (least squares) so
-    that it ends exactly on `target`.
+def exact_motion(start: PassingState, duration: np.ndarray, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
+    """The motions of phases `t` (n, n_joints, 7) from `start` (each (n, n_joints)) with jerks `j` changed as little
+    as possible (least squares) so that each ends exactly on `target`, one after the other from 0.
 
     With the phase durations fixed, the end position, velocity and acceleration are
     linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
     about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
     within 1e-12 of (1 + its size).
     """
-    _, p, v, a = integrate(*start, t, j)
-    residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
-    remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
-    m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
+    rows = t.reshape(-1, t.shape[-1])  # a row per segment and joint
+    first, last = ([x.reshape(-1) for x in states] for states in (start, target))
+    _, p, v, a = integrate(*first, rows, j.reshape(rows.shape))
+    residual = np.stack([last[0] - p[:, -1], last[1] - v[:, -1], last[2] - a[:, -1]], axis=1)
+    remaining = rows.sum(axis=1, keepdims=True) - np.cumsum(rows, axis=1)
+    m = np.stack([rows**3 / 6.0 + rows**2 * remaining / 2.0 + rows * remaining**2 / 2.0, rows**2 / 2.0 + rows * remaining, rows],
+                 axis=1)
     norm = np.linalg.norm(m, axis=2)
     norm = np.where(norm > 0.0, norm, 1.0)
-    fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
-    motion = Motions(np.zeros(1), np.array([duration]), *(x[None] for x in start), t[None], fixed[None])
-    _, p, v, a = (x[0] for x in motion.phase_states)
-    miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
-    size = 1.0 + np.abs(np.stack(target, axis=1))
+    fixed = j.reshape(rows.shape) + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
+    motion = Motions(np.zeros(len(duration)), duration, *start, t, fixed.reshape(t.shape))
+    _, p, v, a = motion.phase_states
+    miss = np.abs(np.stack([target[0] - p[..., -1], target[1] - v[..., -1], target[2] - a[..., -1]], axis=-1))
+    size = 1.0 + np.abs(np.stack(target, axis=-1))
     return motion if np.all(miss <= 1e-12 * size) else None
 
 
@@ -242,10 +204,11 @@ class PassingSearch:
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
         rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
         self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
-        for k in range(n_seg):
-            piece = Piece.of(rest, k)
-            if piece.duration < base.durations[k] - EPS and solver.approves(piece):
-                self.rest[k] = (piece.duration, piece)
+        alone = Motions(np.zeros(n_seg), rest.duration, rest.p0, rest.v0, rest.a0, rest.t, rest.j)  # each from 0
+        faster = np.flatnonzero(rest.duration < base.durations - EPS)
+        passed = approved(solver.usage, lambda count, which: segment_samples(alone, count, faster[which]), faster.size)
+        for k in faster[passed]:
+            self.rest[k] = (float(rest.duration[k]), Piece.of(rest, k))
         self.time = np.array([time for time, _ in self.rest])
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
         self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
@@ -265,17 +228,22 @@ class PassingSearch:
         """Duration of segment k between the states, as `build` makes it when every check passes."""
         return self.rest[k][0] if self.at_rest(k, start, end) else self.solver.duration(k, start, end)
 
-    def build(self, k: int, start: PassingState, end: PassingState) -> tuple[float, Piece | None, np.ndarray]:
-        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of segment k.
-
-        The duration is inf if no motion between these (not all rest) states passes the checks.
-        """
-        if self.at_rest(k, start, end):
-            return (*self.rest[k], self.rest_own[k])
-        piece = self.solver.piece(k, start, end)
-        if piece is None:
-            return np.inf, None, np.zeros(len(start[0]))
-        return piece.duration, piece, self.solver.own_durations()
+    def build(self, segments: list[Segment]) -> list[tuple[float, Piece | None, np.ndarray]] | None:
+        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of each segment;
+        None if a motion between (not all rest) states fails the checks. The moving ones are checked at once."""
+        moving = [s for s in segments if not self.at_rest(*s)]
+        solved = self.solver.pieces(moving) if moving else None
+        if moving and solved is None:
+            return None
+        built, n = [], 0
+        for k, start, end in segments:
+            if self.at_rest(k, start, end):
+                built.append((*self.rest[k], self.rest_own[k]))
+            else:
+                motions, own = solved
+                built.append((float(motions.duration[n]), Piece.of(motions, n), own[n]))
+                n += 1
+        return built
 
     def run(self) -> None:
         """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
@@ -385,10 +353,10 @@ class PassingSearch:
     def accept(self, k: int, i: int, q: float, v: float, a: float, current: float) -> bool:
         """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
         here = self.with_state(k, i, q, v, a)
-        t0, p0, o0 = self.build(k - 1, self.state(k - 1), here)
-        if t0 == np.inf:  # no need to build the second segment
+        built = self.build([(k - 1, self.state(k - 1), here), (k, here, self.state(k + 1))])
+        if built is None:
             return False
-        t1, p1, o1 = self.build(k, here, self.state(k + 1))
+        (t0, p0, o0), (t1, p1, o1) = built
         if not t0 + t1 < current - EPS:
             return False
         self.q[k], self.v[k], self.a[k] = here

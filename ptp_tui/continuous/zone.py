@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, peaks
-from ptp_tui.continuous.through import PassingSearch, SegmentSolver, Usage, approved
+from ptp_tui.continuous.through import PassingSearch, SegmentSolver
+from ptp_tui.continuous.usage import Usage, approved
 from ptp_tui.errors import PtpError
 from ptp_tui.planner import SegmentLimits, State, Trajectory
 
@@ -138,7 +139,7 @@ def corner(
     closest = ratio.argmin(axis=1)
     for i in np.flatnonzero(ratio[np.arange(overlaps.size), closest] <= 1.0):
         o = overlaps[i]
-        if approved(usage, lambda count: blend_state(rest, k, np.full(count, o), np.linspace(0.0, o, count))):
+        if approved(usage, lambda count, _: (blend_state(rest, k, np.full(count, o), np.linspace(0.0, o, count)), np.zeros(1, int)))[0]:
             return float(o), float(tau[i, closest[i]])
     return 0.0, 0.0
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import ptp_tui.continuous
 
 PACKAGE = Path(ptp_tui.continuous.__file__).parent
-ORDER = ["motion", "through", "zone", "plan"]  # each module may import only those before it
+ORDER = ["motion", "usage", "through", "zone", "plan"]  # each module may import only those before it
 ABOVE = {
     "ptp_tui.robot", "ptp_tui.robot_types", "ptp_tui.torque_safe", "ptp_tui.verify", "ptp_tui.urdf", "ptp_tui.api",
     "ptp_tui.cli",

@@ -16,7 +16,7 @@ from conftest import ROOT
 from ptp_tui.api import plan_robot
 from ptp_tui.continuous import CLEAR, Motions, Zone
 from ptp_tui.continuous.motion import velocity_zeros
-from ptp_tui.continuous.through import COARSE, SAMPLES, Piece, approved
+from ptp_tui.continuous.usage import COARSE, SAMPLES, approved, segment_samples
 from ptp_tui.limits import segment_limits
 from ptp_tui.planner import State
 from ptp_tui.robot import load_robot
@@ -78,19 +78,18 @@ def test_the_coarse_look_is_part_of_the_fine_one():
     rng = np.random.default_rng(5)
     t = rng.random((1, 3, 7)) * 0.1
     zero = np.zeros((1, 3))
-    piece = Piece(Motions(np.zeros(1), t.sum(axis=2).max(axis=1), zero, zero, zero, t, rng.normal(size=(1, 3, 7))))
-    seen: dict[int, State] = {}
-
-    def states(count: int) -> State:
-        seen[count] = piece.samples(count)
-        return seen[count]
-
+    motions = Motions(np.zeros(1), t.sum(axis=2).max(axis=1), zero, zero, zero, t, rng.normal(size=(1, 3, 7)))
+    one = np.arange(1)
     for coarse in (0.5, 0.99, 1.5):
-        seen.clear()
         calls = []
-        approved(lambda state: calls.append(len(state.q)) or (coarse if len(calls) == 1 else 1.0), states)
+
+        def usage(state: State) -> np.ndarray:
+            calls.append(len(state.q))
+            return np.full(len(state.q), coarse if len(calls) == 1 else 1.0)
+
+        approved(usage, lambda count, which: segment_samples(motions, count, which))
         assert len(calls) == (1 if coarse <= CLEAR or coarse > 1.0 else 2)
-    coarse_q, fine_q = seen[COARSE].q, states(SAMPLES).q
+    coarse_q, fine_q = (segment_samples(motions, n, one)[0].q for n in (COARSE, SAMPLES))
     assert all(np.any(np.all(fine_q == row, axis=1)) for row in coarse_q)
 
 
