@@ -33,7 +33,7 @@ REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
-PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
+PassingState = tuple[list[float], list[float], list[float]]  # position, velocity, acceleration per joint (ruckig's input)
 Segment = tuple[int, PassingState, PassingState]  # a segment's index and the states it runs between
 
 
@@ -83,8 +83,8 @@ class SegmentSolver:
     def solve(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Run ruckig on segment k between the states; False where it finds no motion without braking."""
         inp = self.inp
-        inp.current_position, inp.current_velocity, inp.current_acceleration = (x.tolist() for x in start)
-        inp.target_position, inp.target_velocity, inp.target_acceleration = (x.tolist() for x in end)
+        inp.current_position, inp.current_velocity, inp.current_acceleration = start
+        inp.target_position, inp.target_velocity, inp.target_acceleration = end
         inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
         try:
             result = self.otg.calculate(inp, self.out)
@@ -167,9 +167,9 @@ def exact_motion(start: PassingState, duration: np.ndarray, t: np.ndarray, j: np
     return motion if np.all(miss <= 1e-12 * size) else None
 
 
-def at_rest(*states: np.ndarray) -> bool:
+def at_rest(*states: list[float]) -> bool:
     """True where every given velocity and acceleration is zero."""
-    return not any(x.any() for x in states)
+    return not any(any(x) for x in states)
 
 
 def free_joints(waypoints: np.ndarray) -> np.ndarray:
@@ -200,6 +200,8 @@ class PassingSearch:
         self.q = base.waypoints.copy()
         self.v = np.zeros((n_seg + 1, n_j))
         self.a = np.zeros((n_seg + 1, n_j))
+        self.waypoints = base.waypoints.tolist()
+        self.states = [(q.tolist(), v.tolist(), a.tolist()) for q, v, a in zip(self.q, self.v, self.a)]  # as ruckig takes them
         # the limits a passing state must respect: those of both segments it joins
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
         rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
@@ -217,12 +219,12 @@ class PassingSearch:
 
     def state(self, k: int) -> PassingState:
         """The state waypoint k is passed with."""
-        return self.q[k], self.v[k], self.a[k]
+        return self.states[k]
 
     def at_rest(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Whether segment k runs from rest at its waypoint to rest at the next (the rest or point-to-point motion)."""
-        w = self.base.waypoints
-        return at_rest(*start[1:], *end[1:]) and np.array_equal(start[0], w[k]) and np.array_equal(end[0], w[k + 1])
+        w = self.waypoints
+        return at_rest(*start[1:], *end[1:]) and start[0] == w[k] and end[0] == w[k + 1]
 
     def estimate(self, k: int, start: PassingState, end: PassingState) -> float:
         """Duration of segment k between the states, as `build` makes it when every check passes."""
@@ -282,7 +284,7 @@ class PassingSearch:
 
     def with_state(self, k: int, i: int, q: float, v: float, a: float) -> PassingState:
         """The passing state at waypoint k with joint i's replaced."""
-        state = tuple(x.copy() for x in self.state(k))
+        state = tuple(list(x) for x in self.state(k))
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
@@ -360,6 +362,7 @@ class PassingSearch:
         if not t0 + t1 < current - EPS:
             return False
         self.q[k], self.v[k], self.a[k] = here
+        self.states[k] = here
         self.time[k - 1], self.time[k] = t0, t1
         self.pieces[k - 1], self.pieces[k] = p0, p1
         self.own[k - 1], self.own[k] = o0, o1

@@ -47,16 +47,20 @@ def largest(usage: Usage, samples: Samples, count: int, which: np.ndarray) -> np
 
 def segment_samples(motions: Motions, count: int, which: np.ndarray) -> tuple[State, np.ndarray]:
     """Segments `which` of `motions` (each starting at 0) at every phase boundary of every joint, both sides of
-    every velocity zero (where Coulomb friction changes sign) and `count` instants between; and where each
-    segment's samples begin."""
-    times = motions.phase_states[0]
-    taus = []
-    for k in which:
-        zeros = [(times[k, :, :-1] + r[k])[~np.isnan(r[k])] for r in motions.zeros]
-        around = np.concatenate(zeros) + np.array([[-AROUND], [AROUND]])
-        duration = motions.duration[k]
-        tau = np.unique(np.concatenate([np.linspace(0.0, duration, count), times[k].ravel(), around.ravel()]))
-        taus.append(np.clip(tau, 0.0, duration))
-    sizes = np.array([len(tau) for tau in taus])
-    first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-    return State(*motions.at(np.repeat(which, sizes), np.concatenate(taus))), first
+    every velocity zero (where Coulomb friction changes sign) and `count` instants between (as `np.linspace`
+    puts them); and where each segment's samples begin. Each segment's instants are sorted and unique."""
+    times = motions.phase_states[0][which]  # (n, n_joints, 8)
+    duration = motions.duration[which]
+    grid = np.arange(count) * (duration / (count - 1))[:, None]
+    grid[:, -1] = duration
+    zeros = np.concatenate([(times[..., :-1] + r[which])[~np.isnan(r[which])] for r in motions.zeros])
+    owners = [np.nonzero(~np.isnan(r[which]))[0] for r in motions.zeros]
+    tau = np.concatenate([grid.ravel(), times.ravel(), zeros - AROUND, zeros + AROUND])
+    owner = np.concatenate([np.repeat(np.arange(len(which)), count), np.repeat(np.arange(len(which)), times[0].size),
+                            *owners, *owners])
+    order = np.lexsort((tau, owner))
+    tau, owner = tau[order], owner[order]
+    new = np.concatenate([[True], (tau[1:] != tau[:-1]) | (owner[1:] != owner[:-1])])
+    tau, owner = np.clip(tau[new], 0.0, duration[owner[new]]), owner[new]
+    first = np.flatnonzero(np.concatenate([[True], owner[1:] != owner[:-1]]))
+    return State(*motions.at(which[owner], tau)), first
