@@ -20,6 +20,7 @@ from benchlib import ROOT, report
 from wholeprocess import best, checkout, options
 
 SIZES = (125, 250, 500)
+GOAL = 5.0  # s of CPU for the largest through plan (issues 12 and 15)
 ZONE = ["--blend", "zone", "--tolerance", "0.01"]
 
 
@@ -55,7 +56,10 @@ def main() -> None:
                "baseline_cpu_s": ".2f", "speed-up": ".2f", "proposed_cpu_s": ".2f", "continuous/proposed": ".1f"}
     title = (f"ptp plan -m continuous on the UR5e, whole process, against {args.baseline} and -m proposed "
              f"(CPU s, best of {args.repeats})")
-    report("continuous_scale", title, rows, columns, {"baseline": args.baseline}, args.json)
+    largest = [r for r in rows if r["waypoints"] == SIZES[-1] and r["blend"] == "through"][0]
+    goal = {"goal": f"{SIZES[-1]} waypoints (through) under {GOAL:g} s of CPU", "met": largest["cpu_s"] < GOAL}
+    report("continuous_scale", title, rows, columns, {"baseline": args.baseline, **goal}, args.json)
+    print(f"{goal['goal']}: {largest['cpu_s']:.2f} s, {'met' if goal['met'] else 'NOT met'}")
 
 
 if __name__ == "__main__":
