@@ -17,6 +17,7 @@ COARSE = 33  # instants per segment at which a `usage` check (torque) first sees
 SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
 AROUND = 1e-9  # s: the check's samples on both sides of a velocity zero
 CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
+LOOK = 256  # motions seen at once: a look at every segment of a long path stays a few MB
 
 Usage = Callable[[State], np.ndarray]  # per sample, the largest share of its allowance a motion uses; 1 or less passes
 Samples = Callable[[int, np.ndarray], tuple[State, np.ndarray]]  # (count, which motions) -> their samples, each one's first
@@ -40,9 +41,12 @@ def approved(usage: Usage | None, samples: Samples, n: int = 1) -> np.ndarray:
 
 
 def largest(usage: Usage, samples: Samples, count: int, which: np.ndarray) -> np.ndarray:
-    """The largest usage of each motion in `which`, all of them seen at once."""
-    state, first = samples(count, which)
-    return np.maximum.reduceat(usage(state), first)
+    """The largest usage of each motion in `which`, `LOOK` of them seen at once."""
+    found = []
+    for start in range(0, len(which), LOOK):
+        state, first = samples(count, which[start : start + LOOK])
+        found.append(np.maximum.reduceat(usage(state), first))
+    return np.concatenate(found)
 
 
 def segment_samples(motions: Motions, count: int, which: np.ndarray) -> tuple[State, np.ndarray]:

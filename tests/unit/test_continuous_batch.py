@@ -75,3 +75,18 @@ def test_the_usage_check_of_many_motions_is_each_ones_alone(seed, clear):
     together = approved(usage, lambda count, which: segment_samples(motions, count, which), n)
     alone = [approved(usage, lambda count, which, k=k: segment_samples(motions, count, which + k))[0] for k in range(n)]
     assert together.tolist() == alone
+
+
+def test_a_look_at_more_motions_than_fit_at_once_decides_each_as_alone(monkeypatch):
+    """Motions beyond `LOOK` are seen in further looks: the verdicts do not depend on how many are seen at once."""
+    import ptp_tui.continuous.usage as usage_module
+
+    rng = np.random.default_rng(3)
+    n = 7
+    t = rng.random((n, 3, 7)) * 0.1
+    zero = np.zeros((n, 3))
+    motions = Motions(np.zeros(n), t.sum(axis=2).max(axis=1), zero, zero, zero, t, rng.normal(size=(n, 3, 7)))
+    usage = acceleration_usage(np.full(3, float(np.abs(motions.j).max()) * 0.05), 1.0)
+    together = approved(usage, lambda count, which: segment_samples(motions, count, which), n)
+    monkeypatch.setattr(usage_module, "LOOK", 3)
+    assert approved(usage, lambda count, which: segment_samples(motions, count, which), n).tolist() == together.tolist()
