@@ -76,16 +76,20 @@ class SegmentSolver:
         self.low, self.high = position_limits
         self.usage = usage
         n_j = waypoints.shape[1]
-        self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
+        self.otg, self.out = ruckig.Ruckig(n_j), ruckig.Trajectory(n_j)
+        self.inputs = [ruckig.InputParameter(n_j) for _ in range(2)]  # even and odd segments: a search alternates them
+        self.limited = [-1, -1]  # the segment whose limits each input holds
         self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
         self.planning = [x.tolist() for x in self.planning_limits]
 
     def solve(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Run ruckig on segment k between the states; False where it finds no motion without braking."""
-        inp = self.inp
+        inp = self.inputs[k % 2]
         inp.current_position, inp.current_velocity, inp.current_acceleration = start
         inp.target_position, inp.target_velocity, inp.target_acceleration = end
-        inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+        if self.limited[k % 2] != k:  # the limits are set once for the many trials of a segment
+            inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+            self.limited[k % 2] = k
         try:
             result = self.otg.calculate(inp, self.out)
         except (self.ruckig.RuckigError, ValueError):  # the binding raises ValueError for some error codes
@@ -288,22 +292,26 @@ class PassingSearch:
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
-    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floor: float = 0.0) -> float:
+    def trial(
+        self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floors: tuple[float, float] = (0.0, 0.0)
+    ) -> float:
         """Time of the two segments around waypoint k with joint i passing it at (q, v, a); inf where it cannot beat `beat`.
 
-        Segment k takes at least `floor` (`floor_after`): if segment k-1 with that already
-        reaches `beat`, segment k is not solved.
+        Segments k-1 and k take at least `floors` (see `floors`): the one with the lower floor is solved
+        first, and if it with the other's floor already reaches `beat`, the other is not solved.
         """
         here = self.with_state(k, i, q, v, a)
-        before = self.estimate(k - 1, self.state(k - 1), here)
-        if before + floor >= beat:
+        segments = ((k - 1, self.state(k - 1), here), (k, here, self.state(k + 1)))
+        first = 1 if floors[0] > floors[1] else 0
+        time = self.estimate(*segments[first])
+        if time + floors[1 - first] >= beat:
             return np.inf
-        return before + self.estimate(k, here, self.state(k + 1))
+        return time + self.estimate(*segments[1 - first])
 
-    def floor_after(self, k: int, i: int) -> float:
-        """A lower bound on segment k whatever joint i's state at waypoint k: every other joint's own minimum
+    def floors(self, k: int, i: int) -> tuple[float, float]:
+        """Lower bounds on segments k-1 and k whatever joint i's state at waypoint k: every other joint's own minimum
         time, which that state does not change (less `SLACK`, for the rest motions' and ruckig's own rounding)."""
-        return float(np.delete(self.own[k], i).max(initial=0.0)) * (1.0 - SLACK)
+        return tuple(float(np.delete(self.own[s], i).max(initial=0.0)) * (1.0 - SLACK) for s in (k - 1, k))
 
     def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
         """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
@@ -330,7 +338,7 @@ class PassingSearch:
         low, high, now, point = self.line(k, i, line)
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
-        floor = self.floor_after(k, i)
+        floors = self.floors(k, i)
         tried = {float(now)}  # where it is: the current time, which cannot gain
 
         def consider(x: float) -> None:
@@ -338,7 +346,7 @@ class PassingSearch:
             x = float(min(max(x, low), high))
             if x not in tried:
                 tried.add(x)
-                time = self.trial(k, i, *point(x), best_time, floor)
+                time = self.trial(k, i, *point(x), best_time, floors)
                 if time < best_time:
                     best_time, best_x = time, x
 

@@ -1,4 +1,4 @@
-"""The through search's shortcuts change no bit: a line-search trial that skips its second segment (its lower
+"""The through search's shortcuts change no bit: a line-search trial that skips one of its segments (its lower
 bound already reaches the best time) picks exactly what the full trial picks, on random paths of bundled
 robots and the 7-joint test arm, with and without the torque check."""
 
@@ -21,7 +21,7 @@ def full_trials(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every trial solves both of its segments (the search as it was before the shortcut)."""
     original = through.PassingSearch.trial
 
-    def trial(self, k, i, q, v, a, beat=np.inf, floor=0.0):
+    def trial(self, k, i, q, v, a, beat=np.inf, floors=(0.0, 0.0)):
         return original(self, k, i, q, v, a)
 
     monkeypatch.setattr(through.PassingSearch, "trial", trial)
