@@ -21,10 +21,9 @@ from typing import Callable
 
 import numpy as np
 
-from ptp_tui.continuous.motion import (
-    ContinuousTrajectory, Motions, integrate, peaks, point_to_point_motions, rest_motions, velocity_zeros,
-)
-from ptp_tui.planner import SegmentLimits, State, Trajectory
+from ptp_tui.continuous.motion import ContinuousTrajectory, Motions, integrate, point_to_point_motions, rest_motions
+from ptp_tui.continuous.usage import Usage, approved, segment_samples
+from ptp_tui.planner import SegmentLimits, Trajectory
 
 MARGIN = 1e-8  # relative: ruckig plans inside the limits by this much, room for the exactness correction
 EPS = 1e-12  # s: smallest change of time the search counts as a gain
@@ -32,27 +31,10 @@ SLIVER = 1e-9  # s: a ruckig phase shorter than this is folded into the joint's 
 GRID = 9  # candidates per line search, before refinement
 REFINE = 4  # refinement rounds around the best candidate of a line search
 SWEEPS = 12  # most passes of the search over all waypoints
-COARSE = 33  # instants per segment at which a `usage` check (torque) first sees a candidate motion
-SAMPLES = 257  # instants per segment at which it sees one whose coarse usage is not clear of the limit
-AROUND = 1e-9  # s: the check's samples on both sides of a velocity zero
-CLEAR = 0.98  # a coarse usage at most this passes without the fine look (see `approved`)
 SLACK = 1e-6  # relative: a joint's own minimum time, as a lower bound on a segment, is taken this much smaller
 
-PassingState = tuple[np.ndarray, np.ndarray, np.ndarray]  # position, velocity, acceleration per joint
-Usage = Callable[[State], float]  # the largest share of its allowance a motion uses at its samples; 1 or less passes
-
-
-def approved(usage: Usage | None, states: Callable[[int], State]) -> bool:
-    """Whether `usage` passes a motion seen at `states(n)` (n instants across it, and its phase boundaries).
-
-    First at `COARSE` instants; a usage clear of the limit (at most `CLEAR`) passes, one over it
-    fails, and in between the motion is looked at again at `SAMPLES` instants, which include the
-    coarse ones. What is kept is confirmed at verification's samples above this package.
-    """
-    if usage is None:
-        return True
-    coarse = usage(states(COARSE))
-    return coarse <= CLEAR or (coarse <= 1.0 and usage(states(SAMPLES)) <= 1.0)
+PassingState = tuple[list[float], list[float], list[float]]  # position, velocity, acceleration per joint (ruckig's input)
+Segment = tuple[int, PassingState, PassingState]  # a segment's index and the states it runs between
 
 
 @dataclass(frozen=True)
@@ -72,22 +54,12 @@ class Piece:
     def duration(self) -> float:
         return float(self.motion.duration[0])
 
-    def samples(self, count: int) -> State:
-        """The motion at every phase boundary of every joint, both sides of every velocity zero (where
-        Coulomb friction changes sign) and `count` instants between."""
-        m = self.motion
-        times, _, v, a = (x[0] for x in m.phase_states)
-        zeros = [(times[:, :-1] + r)[~np.isnan(r)] for r in velocity_zeros(v[:, :-1], a[:, :-1], m.t[0], m.j[0])]
-        around = np.concatenate(zeros) + np.array([[-AROUND], [AROUND]])
-        tau = np.unique(np.concatenate([np.linspace(0.0, self.duration, count), times.ravel(), around.ravel()]))
-        return State(*m.at(0, np.clip(tau, 0.0, self.duration)))
-
 
 class SegmentSolver:
     """Time-optimal synchronised jerk-limited motions of single segments between passing states (ruckig).
 
-    `duration` is cheap and used by the search; `piece` also corrects the motion to end
-    exactly on its target and checks it against the real limits and the position limits.
+    `duration` is cheap and used by the search; `pieces` also corrects the motions to end
+    exactly on their targets and checks them against the real limits, the position limits and `usage`.
     """
 
     def __init__(
@@ -104,16 +76,20 @@ class SegmentSolver:
         self.low, self.high = position_limits
         self.usage = usage
         n_j = waypoints.shape[1]
-        self.otg, self.inp, self.out = ruckig.Ruckig(n_j), ruckig.InputParameter(n_j), ruckig.Trajectory(n_j)
+        self.otg, self.out = ruckig.Ruckig(n_j), ruckig.Trajectory(n_j)
+        self.inputs = [ruckig.InputParameter(n_j) for _ in range(2)]  # even and odd segments: a search alternates them
+        self.limited = [-1, -1]  # the segment whose limits each input holds
         self.planning_limits = tuple(x * (1.0 - MARGIN) for x in limits.quantities())
         self.planning = [x.tolist() for x in self.planning_limits]
 
     def solve(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Run ruckig on segment k between the states; False where it finds no motion without braking."""
-        inp = self.inp
-        inp.current_position, inp.current_velocity, inp.current_acceleration = (x.tolist() for x in start)
-        inp.target_position, inp.target_velocity, inp.target_acceleration = (x.tolist() for x in end)
-        inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+        inp = self.inputs[k % 2]
+        inp.current_position, inp.current_velocity, inp.current_acceleration = start
+        inp.target_position, inp.target_velocity, inp.target_acceleration = end
+        if self.limited[k % 2] != k:  # the limits are set once for the many trials of a segment
+            inp.max_velocity, inp.max_acceleration, inp.max_jerk = (x[k] for x in self.planning)
+            self.limited[k % 2] = k
         try:
             result = self.otg.calculate(inp, self.out)
         except (self.ruckig.RuckigError, ValueError):  # the binding raises ValueError for some error codes
@@ -130,26 +106,30 @@ class SegmentSolver:
         """Each joint's own minimum duration in the last solved segment (the largest bounds the segment)."""
         return np.array(self.out.independent_min_durations)
 
-    def piece(self, k: int, start: PassingState, end: PassingState) -> Piece | None:
-        """The exact, checked motion of segment k between the states, or None if it breaks a limit."""
-        if not self.solve(k, start, end):
-            return None
-        profiles = self.out.profiles[0]
-        t = without_slivers(np.array([p.t for p in profiles]))
-        motion = exact_motion(start, self.out.duration, t, np.array([p.j for p in profiles]), end)
-        if motion is None:
-            return None
-        _, p, v, a = (x[0] for x in motion.phase_states)
-        found = peaks(p[:, :-1], v[:, :-1], a[:, :-1], t, motion.j[0])
-        limits = tuple(x[k] for x in self.limits.quantities())
-        if not found.within(limits, self.low, self.high).all():
-            return None
-        piece = Piece(motion)
-        return piece if self.approves(piece) else None
+    def pieces(self, segments: list[Segment]) -> tuple[Motions, np.ndarray] | None:
+        """The exact, checked motions of the segments (one `Motions`, each from 0) and their joints' own
+        minimum durations (n, n_joints); None if any breaks a limit or fails the usage check.
 
-    def approves(self, piece: Piece) -> bool:
-        """Whether the `usage` check (if any) passes the piece's motion."""
-        return approved(self.usage, piece.samples)
+        All are checked at once, each on its own motion: one look costs about what one segment's does.
+        """
+        solved = []
+        for k, start, end in segments:
+            if not self.solve(k, start, end):
+                return None
+            profiles = self.out.profiles[0]
+            phases = [np.array([p.t for p in profiles]), np.array([p.j for p in profiles])]
+            solved.append((self.out.duration, *phases, self.own_durations()))
+        duration, t, j, own = (np.array(x) for x in zip(*solved))
+        t = without_slivers(t.reshape(-1, t.shape[-1])).reshape(t.shape)
+        start, end = (tuple(np.array(x) for x in zip(*states)) for states in zip(*(s[1:] for s in segments)))
+        motions = exact_motion(start, duration, t, j, end)
+        if motions is None:
+            return None
+        rows = np.array([k for k, _, _ in segments])
+        if not motions.peaks().within(tuple(x[rows] for x in self.limits.quantities()), self.low, self.high).all():
+            return None
+        checked = approved(self.usage, lambda count, which: segment_samples(motions, count, which), len(rows))
+        return (motions, own) if checked.all() else None
 
 
 def without_slivers(t: np.ndarray) -> np.ndarray:
@@ -165,32 +145,35 @@ def without_slivers(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def exact_motion(start: PassingState, duration: float, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
-    """The motion of phases `t` from `start` with jerks `j` changed as little as possible (least squares) so
-    that it ends exactly on `target`.
+def exact_motion(start: PassingState, duration: np.ndarray, t: np.ndarray, j: np.ndarray, target: PassingState) -> Motions | None:
+    """The motions of phases `t` (n, n_joints, 7) from `start` (each (n, n_joints)) with jerks `j` changed as little
+    as possible (least squares) so that each ends exactly on `target`, one after the other from 0.
 
     With the phase durations fixed, the end position, velocity and acceleration are
     linear in the jerks; the minimum-norm change that removes ruckig's residual (up to
     about 1e-8 rad) is solved per joint. None if no change of jerks reaches the target
     within 1e-12 of (1 + its size).
     """
-    _, p, v, a = integrate(*start, t, j)
-    residual = np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1)
-    remaining = t.sum(axis=1, keepdims=True) - np.cumsum(t, axis=1)
-    m = np.stack([t**3 / 6.0 + t**2 * remaining / 2.0 + t * remaining**2 / 2.0, t**2 / 2.0 + t * remaining, t], axis=1)
+    rows = t.reshape(-1, t.shape[-1])  # a row per segment and joint
+    first, last = ([x.reshape(-1) for x in states] for states in (start, target))
+    _, p, v, a = integrate(*first, rows, j.reshape(rows.shape))
+    residual = np.stack([last[0] - p[:, -1], last[1] - v[:, -1], last[2] - a[:, -1]], axis=1)
+    remaining = rows.sum(axis=1, keepdims=True) - np.cumsum(rows, axis=1)
+    m = np.stack([rows**3 / 6.0 + rows**2 * remaining / 2.0 + rows * remaining**2 / 2.0, rows**2 / 2.0 + rows * remaining, rows],
+                 axis=1)
     norm = np.linalg.norm(m, axis=2)
     norm = np.where(norm > 0.0, norm, 1.0)
-    fixed = j + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
-    motion = Motions(np.zeros(1), np.array([duration]), *(x[None] for x in start), t[None], fixed[None])
-    _, p, v, a = (x[0] for x in motion.phase_states)
-    miss = np.abs(np.stack([target[0] - p[:, -1], target[1] - v[:, -1], target[2] - a[:, -1]], axis=1))
-    size = 1.0 + np.abs(np.stack(target, axis=1))
+    fixed = j.reshape(rows.shape) + np.einsum("nkr,nr->nk", np.linalg.pinv(m / norm[:, :, None]), residual / norm)
+    motion = Motions(np.zeros(len(duration)), duration, *start, t, fixed.reshape(t.shape))
+    _, p, v, a = motion.phase_states
+    miss = np.abs(np.stack([target[0] - p[..., -1], target[1] - v[..., -1], target[2] - a[..., -1]], axis=-1))
+    size = 1.0 + np.abs(np.stack(target, axis=-1))
     return motion if np.all(miss <= 1e-12 * size) else None
 
 
-def at_rest(*states: np.ndarray) -> bool:
+def at_rest(*states: list[float]) -> bool:
     """True where every given velocity and acceleration is zero."""
-    return not any(x.any() for x in states)
+    return not any(any(x) for x in states)
 
 
 def free_joints(waypoints: np.ndarray) -> np.ndarray:
@@ -221,14 +204,17 @@ class PassingSearch:
         self.q = base.waypoints.copy()
         self.v = np.zeros((n_seg + 1, n_j))
         self.a = np.zeros((n_seg + 1, n_j))
+        self.waypoints = base.waypoints.tolist()
+        self.states = [(q.tolist(), v.tolist(), a.tolist()) for q, v, a in zip(self.q, self.v, self.a)]  # as ruckig takes them
         # the limits a passing state must respect: those of both segments it joins
         self.caps = [np.vstack([x[:1], np.minimum(x[:-1], x[1:]), x[-1:]]) for x in solver.planning_limits]
         rest, self.rest_own = rest_motions(base.waypoints, solver.limits)
         self.rest: list[tuple[float, Piece | None]] = [(float(base.durations[k]), None) for k in range(n_seg)]
-        for k in range(n_seg):
-            piece = Piece.of(rest, k)
-            if piece.duration < base.durations[k] - EPS and solver.approves(piece):
-                self.rest[k] = (piece.duration, piece)
+        alone = Motions(np.zeros(n_seg), rest.duration, rest.p0, rest.v0, rest.a0, rest.t, rest.j)  # each from 0
+        faster = np.flatnonzero(rest.duration < base.durations - EPS)
+        passed = approved(solver.usage, lambda count, which: segment_samples(alone, count, faster[which]), faster.size)
+        for k in faster[passed]:
+            self.rest[k] = (float(rest.duration[k]), Piece.of(rest, k))
         self.time = np.array([time for time, _ in self.rest])
         self.pieces: list[Piece | None] = [piece for _, piece in self.rest]  # None: the point-to-point motion
         self.own = self.rest_own.copy()  # each joint's own minimum duration per segment
@@ -237,28 +223,33 @@ class PassingSearch:
 
     def state(self, k: int) -> PassingState:
         """The state waypoint k is passed with."""
-        return self.q[k], self.v[k], self.a[k]
+        return self.states[k]
 
     def at_rest(self, k: int, start: PassingState, end: PassingState) -> bool:
         """Whether segment k runs from rest at its waypoint to rest at the next (the rest or point-to-point motion)."""
-        w = self.base.waypoints
-        return at_rest(*start[1:], *end[1:]) and np.array_equal(start[0], w[k]) and np.array_equal(end[0], w[k + 1])
+        w = self.waypoints
+        return at_rest(*start[1:], *end[1:]) and start[0] == w[k] and end[0] == w[k + 1]
 
     def estimate(self, k: int, start: PassingState, end: PassingState) -> float:
         """Duration of segment k between the states, as `build` makes it when every check passes."""
         return self.rest[k][0] if self.at_rest(k, start, end) else self.solver.duration(k, start, end)
 
-    def build(self, k: int, start: PassingState, end: PassingState) -> tuple[float, Piece | None, np.ndarray]:
-        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of segment k.
-
-        The duration is inf if no motion between these (not all rest) states passes the checks.
-        """
-        if self.at_rest(k, start, end):
-            return (*self.rest[k], self.rest_own[k])
-        piece = self.solver.piece(k, start, end)
-        if piece is None:
-            return np.inf, None, np.zeros(len(start[0]))
-        return piece.duration, piece, self.solver.own_durations()
+    def build(self, segments: list[Segment]) -> list[tuple[float, Piece | None, np.ndarray]] | None:
+        """Duration, exact motion (None: the point-to-point one) and joints' own minimum durations of each segment;
+        None if a motion between (not all rest) states fails the checks. The moving ones are checked at once."""
+        moving = [s for s in segments if not self.at_rest(*s)]
+        solved = self.solver.pieces(moving) if moving else None
+        if moving and solved is None:
+            return None
+        built, n = [], 0
+        for k, start, end in segments:
+            if self.at_rest(k, start, end):
+                built.append((*self.rest[k], self.rest_own[k]))
+            else:
+                motions, own = solved
+                built.append((float(motions.duration[n]), Piece.of(motions, n), own[n]))
+                n += 1
+        return built
 
     def run(self) -> None:
         """Sweep over every free (waypoint, joint) that bounds a segment next to it, until a sweep changes nothing.
@@ -297,26 +288,30 @@ class PassingSearch:
 
     def with_state(self, k: int, i: int, q: float, v: float, a: float) -> PassingState:
         """The passing state at waypoint k with joint i's replaced."""
-        state = tuple(x.copy() for x in self.state(k))
+        state = tuple(list(x) for x in self.state(k))
         state[0][i], state[1][i], state[2][i] = q, v, a
         return state
 
-    def trial(self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floor: float = 0.0) -> float:
+    def trial(
+        self, k: int, i: int, q: float, v: float, a: float, beat: float = np.inf, floors: tuple[float, float] = (0.0, 0.0)
+    ) -> float:
         """Time of the two segments around waypoint k with joint i passing it at (q, v, a); inf where it cannot beat `beat`.
 
-        Segment k takes at least `floor` (`floor_after`): if segment k-1 with that already
-        reaches `beat`, segment k is not solved.
+        Segments k-1 and k take at least `floors` (see `floors`): the one with the lower floor is solved
+        first, and if it with the other's floor already reaches `beat`, the other is not solved.
         """
         here = self.with_state(k, i, q, v, a)
-        before = self.estimate(k - 1, self.state(k - 1), here)
-        if before + floor >= beat:
+        segments = ((k - 1, self.state(k - 1), here), (k, here, self.state(k + 1)))
+        first = 1 if floors[0] > floors[1] else 0
+        time = self.estimate(*segments[first])
+        if time + floors[1 - first] >= beat:
             return np.inf
-        return before + self.estimate(k, here, self.state(k + 1))
+        return time + self.estimate(*segments[1 - first])
 
-    def floor_after(self, k: int, i: int) -> float:
-        """A lower bound on segment k whatever joint i's state at waypoint k: every other joint's own minimum
+    def floors(self, k: int, i: int) -> tuple[float, float]:
+        """Lower bounds on segments k-1 and k whatever joint i's state at waypoint k: every other joint's own minimum
         time, which that state does not change (less `SLACK`, for the rest motions' and ruckig's own rounding)."""
-        return float(np.delete(self.own[k], i).max(initial=0.0)) * (1.0 - SLACK)
+        return tuple(float(np.delete(self.own[s], i).max(initial=0.0)) * (1.0 - SLACK) for s in (k - 1, k))
 
     def line(self, k: int, i: int, line: str) -> tuple[float, float, float, Callable[[float], tuple[float, ...]]]:
         """The interval of a line search, its parameter now and the map from its parameter to (q, v, a).
@@ -343,7 +338,7 @@ class PassingSearch:
         low, high, now, point = self.line(k, i, line)
         current = float(self.time[k - 1] + self.time[k])
         best_time, best_x = current - EPS, None
-        floor = self.floor_after(k, i)
+        floors = self.floors(k, i)
         tried = {float(now)}  # where it is: the current time, which cannot gain
 
         def consider(x: float) -> None:
@@ -351,7 +346,7 @@ class PassingSearch:
             x = float(min(max(x, low), high))
             if x not in tried:
                 tried.add(x)
-                time = self.trial(k, i, *point(x), best_time, floor)
+                time = self.trial(k, i, *point(x), best_time, floors)
                 if time < best_time:
                     best_time, best_x = time, x
 
@@ -368,13 +363,14 @@ class PassingSearch:
     def accept(self, k: int, i: int, q: float, v: float, a: float, current: float) -> bool:
         """Rebuild the two segments around waypoint k with the new state; keep them if they are shorter."""
         here = self.with_state(k, i, q, v, a)
-        t0, p0, o0 = self.build(k - 1, self.state(k - 1), here)
-        if t0 == np.inf:  # no need to build the second segment
+        built = self.build([(k - 1, self.state(k - 1), here), (k, here, self.state(k + 1))])
+        if built is None:
             return False
-        t1, p1, o1 = self.build(k, here, self.state(k + 1))
+        (t0, p0, o0), (t1, p1, o1) = built
         if not t0 + t1 < current - EPS:
             return False
         self.q[k], self.v[k], self.a[k] = here
+        self.states[k] = here
         self.time[k - 1], self.time[k] = t0, t1
         self.pieces[k - 1], self.pieces[k] = p0, p1
         self.own[k - 1], self.own[k] = o0, o1
