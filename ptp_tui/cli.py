@@ -152,6 +152,10 @@ AccelOpt = Annotated[
         **choices(ACCEL_NAMES),
     ),
 ]
+TorqueFastestOpt = Annotated[
+    bool,
+    typer.Option("--torque-fastest", help="Point-to-point plans as fast as rated torque allows (uneven profiles, no margin)."),
+]
 RateOpt = Annotated[
     float, typer.Option("--rate", metavar="HZ", help="Sample rate of samples.parquet in Hz (0: no samples).")
 ]
@@ -190,6 +194,7 @@ def plan(
     ] = False,
     blend: BlendOpt = "through",
     tolerance: ToleranceOpt = None,
+    torque_fastest: TorqueFastestOpt = False,
 ) -> None:
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import trajectory_summary
@@ -199,12 +204,12 @@ def plan(
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.waypoints import read_waypoints
 
-    wanted = PlanOptions(tuple(method or ()), config, accel, blend, tolerance, rate, torque_safe, verify, degrees)
+    wanted = PlanOptions(tuple(method or ()), config, accel, blend, tolerance, rate, torque_safe, verify, degrees, torque_fastest)
     options = guarded(2, lambda: check_options(wanted))
     if out is not None:
         guarded(2, lambda: refuse_own_output(waypoints, out))
     bot = guarded(2, lambda: load_robot(robot))
-    steps = 1 + len(options.methods) + torque_safe + verify + (out is not None)
+    steps = 1 + len(options.methods) + torque_safe + torque_fastest + verify + (out is not None)
     with progress(f"planning {waypoints.name}", steps) as step:  # a bar on a terminal only
         points = step(guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic)))
         planned = guarded(2, lambda: plan_file(bot, points.positions, options, step, sample_check(out, rate, str(waypoints))))
@@ -212,7 +217,7 @@ def plan(
         if out is not None:
             from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-            run = run_parameters(bot, config, accel, tolerance, torque_safe)
+            run = run_parameters(bot, config, accel, tolerance, torque_safe, torque_fastest)
             step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run, reports, bot)))
     from ptp_tui.report import shown_segments
 
@@ -221,6 +226,10 @@ def plan(
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
         checks = check_summaries(safe, reports)
+        if planned.fastest:
+            from ptp_tui.torque_fastest import torque_fastest_summary
+
+            checks = {"torque_fastest": [torque_fastest_summary(f).json() for f in planned.fastest], **checks}
         from ptp_tui.json_text import dumps
 
         plans = [s.json() for s in summaries]
@@ -231,6 +240,11 @@ def plan(
 
     for s in summaries:
         typer.echo(format_plan(s, bot.name, header["config"]))
+    if planned.fastest:
+        from ptp_tui.report import format_fastest
+        from ptp_tui.torque_fastest import torque_fastest_summary
+
+        typer.echo("".join(format_fastest(torque_fastest_summary(f, take), str(waypoints)) for f in planned.fastest), nl=False)
     echo_checks(safe, reports, str(waypoints))
     if len(summaries) > 1:
         typer.echo(format_comparison(summaries))

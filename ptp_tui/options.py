@@ -33,6 +33,7 @@ class PlanOptions:
     torque_safe: bool = False
     verify: bool = True
     degrees: bool = False  # the waypoint file's angles are in degrees
+    torque_fastest: bool = False  # point-to-point plans as fast as rated torque allows (torque_fastest.py)
 
     @property
     def zone(self) -> Zone | None:
@@ -67,6 +68,9 @@ def check_options(options: PlanOptions, where: str = "") -> PlanOptions:
         known = ", ".join(ACCEL_NAMES)
         raise say.error(f"unknown acceleration mode {options.accel!r}; expected one of {known}",
                         f"accel {options.accel!r} is unknown; expected one of {known}")
+    if options.torque_safe and options.torque_fastest:
+        raise say.error("--torque-safe and --torque-fastest exclude each other: give one",
+                        "torque_safe and torque_fastest exclude each other: set one")
     checked = replace(options, methods=methods, rate=check_rate(options.rate, say))
     check_blend(checked, say)
     return checked

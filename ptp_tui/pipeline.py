@@ -1,4 +1,4 @@
-"""The one planning sequence for a waypoint file: plan every method -> make torque-safe -> verify.
+"""The one planning sequence for a waypoint file: plan every method -> make torque-safe or fastest -> verify.
 
 `ptp plan` and the Python API call `plan_file`; the batch runner and the TUI are to call it too,
 so that a plan means the same wherever it is made.
@@ -20,6 +20,7 @@ from ptp_tui.planner import plan
 from ptp_tui.robot import Robot
 
 if TYPE_CHECKING:
+    from ptp_tui.torque_fastest import FastestPlan
     from ptp_tui.torque_safe import TorqueSafePlan
     from ptp_tui.verify import VerifyReport
     from ptp_tui.continuous import Zone
@@ -29,11 +30,12 @@ METHODS = (*POINT_TO_POINT, "continuous")  # every method plan_robot plans with
 
 @dataclass(frozen=True)
 class PlannedRun:
-    """One method's result: the trajectory, what made it torque-safe and its verification report."""
+    """One method's result: the trajectory, what made it torque-safe or fastest within torque, its verification report."""
 
     trajectory: Motion
     report: VerifyReport | None  # None without verify
     torque_safe: TorqueSafePlan | None  # None without torque_safe
+    fastest: FastestPlan | None = None  # None without torque_fastest (and for continuous trajectories)
 
     @property
     def ok(self) -> bool:
@@ -60,6 +62,11 @@ class PlannedRuns:
     def torque_safe(self) -> list[TorqueSafePlan]:
         """What made each run torque-safe (empty without torque_safe)."""
         return [r.torque_safe for r in self.runs if r.torque_safe is not None]
+
+    @property
+    def fastest(self) -> list[FastestPlan]:
+        """What torque_fastest made of each point-to-point run (empty without torque_fastest)."""
+        return [r.fastest for r in self.runs if r.fastest is not None]
 
 
 def plan_robot(
@@ -103,12 +110,16 @@ def plan_file(
     if o.torque_safe:
         safe = step(make_torque_safe(robot, trajs, o))
         trajs = [s.trajectory for s in safe]
+    fast: list[FastestPlan | None] = [None] * len(trajs)
+    if o.torque_fastest:
+        fast = step(make_fastest(robot, trajs, o))
+        trajs = [t if f is None else f.trajectory for t, f in zip(trajs, fast)]
     if before_verify is not None:
         before_verify(trajs)
     reports: list[VerifyReport | None] = [None] * len(trajs)
     if o.verify:
         reports = step(verify_runs(robot, trajs, o))
-    return PlannedRuns(tuple(PlannedRun(t, r, s) for t, r, s in zip(trajs, reports, safe)))
+    return PlannedRuns(tuple(PlannedRun(*run) for run in zip(trajs, reports, safe, fast)))
 
 
 def make_torque_safe(robot: Robot, trajs: Sequence[Motion], options: PlanOptions) -> list[TorqueSafePlan]:
@@ -116,6 +127,13 @@ def make_torque_safe(robot: Robot, trajs: Sequence[Motion], options: PlanOptions
     from ptp_tui.torque_safe import torque_safe_plans
 
     return torque_safe_plans(robot, list(trajs), options.config, options.accel, options.rate)
+
+
+def make_fastest(robot: Robot, trajs: Sequence[Motion], options: PlanOptions) -> list[FastestPlan | None]:
+    """Every point-to-point trajectory re-planned as fast as rated torque allows, confirmed at the options' rate."""
+    from ptp_tui.torque_fastest import torque_fastest_plans
+
+    return torque_fastest_plans(robot, list(trajs), options.accel, options.rate)
 
 
 def verify_runs(robot: Robot, trajs: Sequence[Motion], options: PlanOptions) -> list[VerifyReport]:

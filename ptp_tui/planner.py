@@ -104,6 +104,7 @@ class Trajectory:
     planned: SegmentLimits  # (n_seg, 1): velocity, acceleration, jerk used for the max joint
     profiles: Profiles  # one per segment, of the max-displacement joint
     start_times: np.ndarray  # (n_seg,)
+    braking: SegmentLimits | None = None  # plan_uneven: the braking halves' limits (`limits`: the accelerating halves')
 
     @property
     def blend(self) -> None:
@@ -254,7 +255,8 @@ def plan_uneven(
 
     Each half's scale factors come from its own limits; they scale one profile of the
     max-displacement joint (`UnevenProfiles`), so every joint still moves on the straight
-    line. The trajectory's `limits` and `planned` are the larger of the two halves'.
+    line. The trajectory's `limits`, `planned` and scale factors are the accelerating halves' (as the
+    profiles' inherited fields), its `braking` the braking halves' limits.
     """
     check_method(method)
     waypoints = check_waypoints(waypoints, joint_names)
@@ -269,9 +271,7 @@ def plan_uneven(
     v1, a1, j1 = (x[:, 0] for x in first.planned.quantities())
     v2, a2, j2 = (x[:, 0] for x in second.planned.quantities())
     profiles = plan_uneven_profiles(first.profiles.distance, np.minimum(v1, v2), (a1, j1), (a2, j2))
-    larger = [SegmentLimits(*map(np.maximum, x.quantities(), y.quantities())) for x, y in
-              ((first.limits, second.limits), (first.planned, second.planned))]
-    return assemble(waypoints, names, method, replace(first, limits=larger[0], planned=larger[1], profiles=profiles))
+    return replace(assemble(waypoints, names, method, replace(first, profiles=profiles)), braking=second.limits)
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,13 @@ from typing import Iterator, TypeVar
 import numpy as np
 
 from ptp_tui.summaries import (
-    Comparison, ContinuousSegmentRow, DynamicConfiguration, LimitsSummary, SegmentRow, SegmentTimes,
-    TabulatedConfiguration, TrajectorySummary,
+    Comparison, ContinuousSegmentRow, DynamicConfiguration, FastSegment, LimitsSummary, SegmentRow, SegmentTimes,
+    TabulatedConfiguration, TorqueFastestSummary, TrajectorySummary,
 )
 
 LONG = 60  # a table of more segments than this shows its first HEAD and last TAIL rows (--json has all)
 HEAD, TAIL = 40, 10
-Row = TypeVar("Row", SegmentRow, ContinuousSegmentRow, SegmentTimes)
+Row = TypeVar("Row", SegmentRow, ContinuousSegmentRow, SegmentTimes, FastSegment)
 
 
 def time_ratios(summaries: list[TrajectorySummary]) -> Comparison:
@@ -52,6 +52,27 @@ def format_plan(summary: TrajectorySummary, robot: str, config: str | None) -> s
             f"{s.planned_velocity:>8.3f} {s.planned_acceleration:>9.3f} {s.planned_jerk:>9.2f}  {limited}"
         )
     lines.append(f"total {summary.total_time:.4f} s over {summary.n_segments} segments")
+    return "\n".join(lines) + "\n"
+
+
+def format_fastest(summary: TorqueFastestSummary, source: str) -> str:
+    """What --torque-fastest planned per segment: its factors on the margin-free bounds (velocity, accelerating
+    and braking half) and the max-displacement joint's bounds, then the time before and after."""
+    w = max([9, *(len(s.joint or "-") for s in summary.segments)])
+    lines = [
+        f"torque-fastest: {summary.method} on {source}: as fast as rated torque allows, on uneven profiles",
+        f"{'seg':>3} {'joint':>{w}} {'v x':>6} {'acc x':>6} {'brake x':>7} {'v rad/s':>8} {'a rad/s2':>9} "
+        f"{'brake rad/s2':>12} {'j rad/s3':>9}",
+    ]
+    for s in shown(summary.segments, lines):
+        lines.append(
+            f"{s.segment:>3} {s.joint or '-':>{w}} {s.velocity_factor:>6.3f} {s.speeding_factor:>6.3f} "
+            f"{s.braking_factor:>7.3f} {s.velocity:>8.3f} {s.speeding_acceleration:>9.3f} "
+            f"{s.braking_acceleration:>12.3f} {s.jerk:>9.2f}"
+        )
+    before, after = summary.time_before, summary.time_after
+    change = f" ({100 * (after - before) / before:+.2f} %)" if before > 0 else ""
+    lines.append(f"torque-fastest: total {before:.4f} s (the method's plan) -> {after:.4f} s{change}")
     return "\n".join(lines) + "\n"
 
 

@@ -41,6 +41,7 @@ RUN_COLUMNS = {
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
     "urdf_limits": NAME,  # the sheet's gaps filled from the URDF's <limit>, e.g. "elbow: rated_torque, max_speed"
     "tolerance": NAME, "torque_safe": pl.Boolean,  # --tolerance as written and --torque-safe, as runs.parquet has them
+    "torque_fastest": pl.Boolean,  # --torque-fastest (null in results written before it)
 }
 # Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
 # start, duration, start position, velocity and acceleration, 7 phase durations and jerks per joint), and at the
@@ -127,6 +128,7 @@ class RunParameters:
     urdf_limits: str | None = None
     tolerance: str | None = None
     torque_safe: bool | None = None
+    torque_fastest: bool | None = None
 
     def columns(self) -> dict[str, pl.Expr]:
         """The RUN_COLUMNS, each repeated on every row of a frame (null where unknown)."""
@@ -186,13 +188,14 @@ def sample_torques(robot: Robot | None, state: Any) -> tuple[Any, Any]:
 
 
 def run_parameters(
-    robot: Robot, config: str | None, accel: str, tolerance: str | None = None, torque_safe: bool = False
+    robot: Robot, config: str | None, accel: str, tolerance: str | None = None, torque_safe: bool = False,
+    torque_fastest: bool = False,
 ) -> RunParameters:
     """The parameters of a plan on `robot`: config for tabulated robots, accel for dynamic ones."""
     return RunParameters(
         robot.name, str(robot.folder.resolve()),
         None if robot.has_dynamics else (config or robot.default_config), accel if robot.has_dynamics else None,
-        robot.torque_margin, robot.accel_time, robot.urdf_limits, tolerance, torque_safe,
+        robot.torque_margin, robot.accel_time, robot.urdf_limits, tolerance, torque_safe, torque_fastest,
     )
 
 

@@ -173,3 +173,33 @@ class TorqueSafeSummary:
     def json(self) -> dict[str, Any]:
         """As `ptp plan --torque-safe --json` prints it."""
         return asdict(self)
+
+
+@dataclass(frozen=True)
+class FastSegment:
+    """A segment planned as fast as rated torque allows: its factors on the margin-free bounds and its
+    max-displacement joint's bounds in each half (the velocity and jerk are both halves')."""
+
+    segment: int  # counted from 1
+    velocity_factor: float
+    speeding_factor: float  # on the accelerating half's acceleration bound
+    braking_factor: float  # on the braking half's
+    joint: str | None  # the max-displacement joint (None: no joint moves)
+    velocity: float
+    speeding_acceleration: float
+    braking_acceleration: float
+    jerk: float
+
+
+@dataclass(frozen=True)
+class TorqueFastestSummary:
+    """What `--torque-fastest` made of one method's plan: the paper's time, its own, and its bounds per segment."""
+
+    method: str
+    time_before: float
+    time_after: float
+    segments: tuple[FastSegment, ...]
+
+    def json(self) -> dict[str, Any]:
+        """As `ptp plan --torque-fastest --json` prints it."""
+        return asdict(self)

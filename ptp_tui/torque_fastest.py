@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +28,7 @@ from ptp_tui.errors import PtpError
 from ptp_tui.limits import half_limits
 from ptp_tui.planner import METHODS, SegmentLimits, Trajectory, plan_uneven
 from ptp_tui.robot import Robot
+from ptp_tui.summaries import FastSegment, TorqueFastestSummary
 from ptp_tui.torque_safe import PRECISION, bisect_largest, peak_use, segment_samples
 from ptp_tui.verify import PER_PHASE, RATE, TOLERANCE
 
@@ -57,7 +59,8 @@ def torque_fastest(
 ) -> FastestPlan:
     """`traj`'s waypoints planned as fast as rated torque allows along the whole verified motion, jerk-limited."""
     if not robot.has_dynamics or any(j.rated_torque is None for j in robot.joints):
-        raise PtpError(f"robot {robot.name}: planning up to rated torque needs a dynamic model (a URDF) and rated torques")
+        raise PtpError(f"robot {robot.name}: --torque-fastest (planning up to rated torque) needs a dynamic model "
+                       "(a URDF) and rated torques")
     if traj.method not in METHODS:
         raise PtpError(f"torque_fastest plans point-to-point trajectories ({', '.join(METHODS)}), not {traj.method}")
     free = dataclasses.replace(robot, torque_margin=0.0)
@@ -79,6 +82,25 @@ def torque_fastest(
             return FastestPlan(result, speeding, braking, factors, traj.total_time)
         factors = np.where(still[:, None], factors * (1.0 - precision), factors)
     raise PtpError(f"segments {', '.join(str(k + 1) for k in np.flatnonzero(still))}: could not be brought within rated torque")
+
+
+def torque_fastest_plans(robot: Robot, trajs: list[Any], accel: str, rate: float = RATE) -> list[FastestPlan | None]:
+    """Every point-to-point trajectory planned as fast as rated torque allows (None for continuous ones: they
+    are planned within it already, `torque_safe.plan_on_robot`)."""
+    return [torque_fastest(robot, t, accel, rate) if t.method in METHODS else None for t in trajs]
+
+
+def torque_fastest_summary(result: FastestPlan, take: np.ndarray | None = None) -> TorqueFastestSummary:
+    """The times before and after and, per segment (those at `take`, or all), its factors and bounds."""
+    traj, up, down = result.trajectory, result.speeding, result.braking
+    rows = np.arange(traj.n_segments) if take is None else take
+    k, j = rows, np.maximum(traj.max_joint[rows], 0)
+    columns = (result.factors[rows].T, up.velocity[k, j], up.acceleration[k, j], down.acceleration[k, j], up.jerk[k, j])
+    segments = tuple(
+        FastSegment(int(s) + 1, *map(float, f), traj.joint_names[m] if m >= 0 else None, *map(float, bounds))
+        for s, m, f, *bounds in zip(rows, traj.max_joint[rows], columns[0].T, *columns[1:])
+    )
+    return TorqueFastestSummary(traj.method, result.time_before, traj.total_time, segments)
 
 
 @dataclass(frozen=True)

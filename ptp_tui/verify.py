@@ -22,7 +22,7 @@ import numpy as np
 
 from ptp_tui.dynamics import joint_torques
 from ptp_tui.errors import PtpError
-from ptp_tui.limits import segment_limits
+from ptp_tui.limits import segment_limits, velocity_limits
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
@@ -37,12 +37,13 @@ CHUNK = 65_536  # samples scored at once when searching for peaks (about 20 MB w
 MAX_CHECK_ROWS = 30_000_000  # sample times x joints one check may hold (about 3.5 GB): more is refused, not a crash
 
 LIMITS = ("position", "velocity", "acceleration", "jerk")
+BRAKING = ("braking_acceleration", "braking_jerk")  # uneven profiles: each segment's braking half, on its own bounds
 CONTINUITY = ("continuity_position", "continuity_velocity", "continuity_acceleration")
 TORQUES = ("torque", "peak_torque")
-QUANTITIES = (*LIMITS, *TORQUES, *CONTINUITY, "waypoint")
+QUANTITIES = (*LIMITS, *TORQUES, *CONTINUITY, "waypoint")  # plans on uneven profiles add BRAKING after LIMITS
 UNITS = {
     "position": "rad", "velocity": "rad/s", "acceleration": "rad/s^2", "jerk": "rad/s^3",
-    "torque": "N m", "peak_torque": "N m", "continuity_position": "rad",
+    "braking_acceleration": "rad/s^2", "braking_jerk": "rad/s^3", "torque": "N m", "peak_torque": "N m", "continuity_position": "rad",
     "continuity_velocity": "rad/s", "continuity_acceleration": "rad/s^2", "waypoint": "rad",
 }
 
@@ -135,8 +136,10 @@ def verify(
     tolerance: float = TOLERANCE,
     waypoint_tolerance: float = WAYPOINT_TOLERANCE,
     times: np.ndarray | None = None,
+    braking: SegmentLimits | None = None,
 ) -> VerifyReport:
-    """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones).
+    """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones); with `braking`,
+    each segment's braking half against those acceleration and jerk limits (`BRAKING`), the rest against `limits`.
 
     Samples are `check_times` at RATE and `rate` plus any given `times`. Torque is checked
     only where the robot has a dynamic model and rated torques.
@@ -149,6 +152,9 @@ def verify(
     seg = traj.segment_at(t)
     samples = {"velocity": (state.qd, vel), "acceleration": (state.qdd, acc), "jerk": (state.qddd, jerk)}
     checked = list(LIMITS)
+    if braking is not None:
+        samples.update(_halves(traj, t, seg, state, (acc, jerk), braking.per_segment(traj.n_segments, len(traj.joint_names))))
+        checked += BRAKING
     rated = _torque_limit(robot, "rated_torque")
     if rated is not None:
         tau = joint_torques(robot, state)
@@ -166,12 +172,34 @@ def verify(
     return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, int(t.size))
 
 
+def _halves(
+    traj: Motion, t: np.ndarray, seg: np.ndarray, state: State, speeding: tuple[np.ndarray, np.ndarray], braking: SegmentLimits,
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The acceleration and jerk samples before each segment's braking half (against `speeding`) and in it (against
+    `braking`), each 0 in the other's; a sample is in the braking half where `profile.evaluate` puts it."""
+    p = traj.profiles
+    late = (t - traj.start_times[seg] > p.t_acc[seg] + p.t_cruise[seg])[:, None] if traj.n_segments else False
+    down = (_padded(x, len(speeding[0]), state.q.shape[1]) for x in braking.quantities()[1:])
+    values = (state.qdd, state.qddd)
+    return {
+        **{name: (np.where(late, 0.0, x), up) for name, x, up in zip(LIMITS[2:], values, speeding)},
+        **{name: (np.where(late, x, 0.0), lim) for name, x, lim in zip(BRAKING, values, down)},
+    }
+
+
 def verify_plan(
     robot: Robot, traj: Motion, config: str | None = None, accel: str = "paper", rate: float = RATE,
     times: np.ndarray | None = None,
 ) -> VerifyReport:
-    """Verify `traj` against `robot`'s own limits at the trajectory's waypoints (what `ptp plan` checks)."""
-    return verify(traj, robot, segment_limits(robot, traj.waypoints, config, accel), rate, times=times)
+    """Verify `traj` against `robot`'s own limits at the trajectory's waypoints (what `ptp plan` checks); a plan on
+    uneven profiles (`torque_fastest`) against the bounds of each half it was planned under, its velocity against
+    the drive's limit: its bounds follow the verified torque, which is checked as for every plan."""
+    braking = getattr(traj, "braking", None)
+    if braking is None:
+        return verify(traj, robot, segment_limits(robot, traj.waypoints, config, accel), rate, times=times)
+    drive = np.broadcast_to(velocity_limits(robot), traj.limits.velocity.shape)
+    speeding = SegmentLimits(drive, traj.limits.acceleration, traj.limits.jerk)
+    return verify(traj, robot, speeding, rate, times=times, braking=SegmentLimits(drive, braking.acceleration, braking.jerk))
 
 
 def verify_plans(

@@ -7,7 +7,8 @@ from ptp_tui.verify import CONTINUITY, TOLERANCE, UNITS, Finding, VerifyReport
 
 SHOWN = 10  # violations listed before "and N more"
 HEADS = {
-    "position": "pos", "velocity": "vel", "acceleration": "acc", "jerk": "jerk", "torque": "torque",
+    "position": "pos", "velocity": "vel", "acceleration": "acc", "jerk": "jerk", "braking_acceleration": "b.acc",
+    "braking_jerk": "b.jerk", "torque": "torque",
     "peak_torque": "peak", "continuity": "contin", "waypoint": "wayp",
 }
 

@@ -82,7 +82,9 @@ def test_deterministic_and_never_slower_than_torque_safe(robots):
     # verification's every check (continuity, waypoints, torque, velocity) passes against the bounds it planned
     planned = first.trajectory.limits
     assert np.all(planned.velocity <= velocity_limits(robot))
-    assert verify(first.trajectory, robot, planned).ok
+    assert verify(first.trajectory, robot, planned, braking=first.trajectory.braking).ok
+    np.testing.assert_array_equal(first.trajectory.limits.acceleration, first.speeding.acceleration)
+    np.testing.assert_array_equal(first.trajectory.braking.acceleration, first.braking.acceleration)
 
 
 def test_uses_the_margin_and_the_braking_torque(robots):
