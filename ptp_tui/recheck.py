@@ -38,8 +38,9 @@ class Recheck:
     robot: Robot
     config: str | None
     accel: str
-    tolerance: str | None  # the zone tolerance and torque-safe flag recorded with the run, kept when rewritten
+    tolerance: str | None  # the zone tolerance and the torque-safe and -fastest flags recorded with the run, kept when rewritten
     torque_safe: bool
+    torque_fastest: bool
     report: VerifyReport
     sample_error: float | None  # largest |written - evaluated| / (1 + |evaluated|) over q..qddd; None without samples
     sample_time: float | None  # where it is
@@ -95,7 +96,7 @@ def _recheck_part(out_dir: Path, segments_path: Path, robot: str | None, robots:
         config = run.config if not bot.has_dynamics else None
         report = verify_plan(bot, traj, config, accel, times=times)
         error, when = _sample_error(traj, written) if written is not None and written.height else (None, None)
-        recorded = run.tolerance, bool(run.torque_safe)
+        recorded = run.tolerance, bool(run.torque_safe), bool(run.torque_fastest)
         results.append(Recheck(segments_path, source, method, bot, config, accel, *recorded, report, error, when))
     return results
 

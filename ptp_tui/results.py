@@ -23,7 +23,7 @@ from ptp_tui.dataset import companion, plan_paths
 from ptp_tui.errors import PtpError, WriteError
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, Trajectory
-from ptp_tui.profile import Profiles
+from ptp_tui.profile import Profiles, UnevenProfiles
 from ptp_tui.robot import Robot
 
 # Names repeated on many rows (files, methods, joints, robots) are categorical: polars and parquet hold each name
@@ -41,7 +41,6 @@ RUN_COLUMNS = {
     "torque_margin": pl.Float64, "accel_time": pl.Float64,
     "urdf_limits": NAME,  # the sheet's gaps filled from the URDF's <limit>, e.g. "elbow: rated_torque, max_speed"
     "tolerance": NAME, "torque_safe": pl.Boolean,  # --tolerance as written and --torque-safe, as runs.parquet has them
-    "torque_fastest": pl.Boolean,  # --torque-fastest (null in results written before it)
 }
 # Continuous trajectories (null for point-to-point rows): the blend, each segment's exact motion (its
 # start, duration, start position, velocity and acceleration, 7 phase durations and jerks per joint), and at the
@@ -67,6 +66,14 @@ SEGMENT_SCHEMA = {
     **RUN_COLUMNS,
     **CONTINUOUS_COLUMNS,
 }
+# Plans as fast as rated torque allows (--torque-fastest, torque_fastest.py): only their tables carry these
+# columns, so every other run's tables keep their columns and bits. The run's mode; per joint the braking
+# halves' acceleration and jerk limits and per segment the braking half's profile (a_limit, j_limit and
+# the other profile columns are the accelerating half's; both halves share v_limit and the peak velocity).
+FASTEST_RUN = {"torque_fastest": pl.Boolean}
+BRAKE_LIMITS = {"brake_a_limit": "acceleration", "brake_j_limit": "jerk"}
+BRAKE_PROFILE = ("brake_jerk", "brake_t_jerk", "brake_t_acc", "brake_peak_acceleration")
+FASTEST_COLUMNS = {**FASTEST_RUN, **dict.fromkeys((*BRAKE_LIMITS, *BRAKE_PROFILE), pl.Float64)}
 PROFILE_COLUMNS = {
     "distance": "profile_distance", "jerk": "planned_jerk", "t_jerk": "t_jerk", "t_acc": "t_acc",
     "t_cruise": "t_cruise", "peak_acceleration": "peak_acceleration", "peak_velocity": "peak_velocity",
@@ -85,9 +92,11 @@ COLUMN_UNITS = {
     "v_limit": _V, "planned_velocity": _V, "peak_velocity": _V, "motion_qd0": _V, "qd_end": _V,
     "a_limit": _A, "planned_acceleration": _A, "peak_acceleration": _A, "motion_qdd0": _A, "qdd_end": _A,
     "j_limit": _J, "planned_jerk": _J, "phase_jerks": _J,
+    "brake_a_limit": _A, "brake_peak_acceleration": _A, "brake_j_limit": _J, "brake_jerk": _J,
     **dict.fromkeys(("dsf", "vsf", "asf", "jsf", "vsf_o", "asf_o", "jsf_o", "torque_margin", "utilisation"), "1"),
     **dict.fromkeys(("start_time", "duration", "t_jerk", "t_acc", "t_cruise", "accel_time", "motion_start",
-                     "motion_duration", "phase_durations", "time", "total_time", "plan_seconds"), "s"),
+                     "motion_duration", "phase_durations", "time", "total_time", "plan_seconds",
+                     "brake_t_jerk", "brake_t_acc"), "s"),
     "rate": "Hz",
 }
 
@@ -134,10 +143,14 @@ class RunParameters:
         """The RUN_COLUMNS, each repeated on every row of a frame (null where unknown)."""
         return {col: constant(getattr(self, col), dtype) for col, dtype in RUN_COLUMNS.items()}
 
+    def fastest(self, frame: pl.DataFrame) -> pl.DataFrame:
+        """`frame` with the torque_fastest column if this run is one (FASTEST_RUN; other runs' tables lack it)."""
+        return frame.with_columns(constant(True, pl.Boolean).alias("torque_fastest")) if self.torque_fastest else frame
+
     @classmethod
     def from_row(cls, row: Mapping[str, Any]) -> RunParameters:
         """The parameters a written row records (segments, verify or runs; a column it lacks is unknown)."""
-        return cls(**{col: row.get(col) for col in RUN_COLUMNS})
+        return cls(**{col: row.get(col) for col in (*RUN_COLUMNS, *FASTEST_RUN)})
 
 
 UNKNOWN = RunParameters()
@@ -232,12 +245,23 @@ def segments_frame(traj: Motion, source: str, run: RunParameters = UNKNOWN) -> p
         **run.columns(),
         **{col: constant(None, dtype) for col, dtype in CONTINUOUS_COLUMNS.items()},
     }
-    return framed(data, SEGMENT_SCHEMA)
+    return run.fastest(braking_columns(traj, framed(data, SEGMENT_SCHEMA)))
 
 
-def per_row(each: dict[str, Any], n_j: int) -> dict[str, pl.Series]:
+def braking_columns(traj: Trajectory, frame: pl.DataFrame) -> pl.DataFrame:
+    """`frame` with the braking halves' limits and profiles (BRAKE_LIMITS, BRAKE_PROFILE) of a trajectory on
+    uneven profiles (`planner.plan_uneven`); other trajectories' frames as they are."""
+    if traj.braking is None:
+        return frame
+    n_j = len(traj.joint_names)
+    limits = {col: pl.Series(col, getattr(traj.braking, q).ravel()) for col, q in BRAKE_LIMITS.items()}
+    profile = per_row({col: getattr(traj.profiles, col) for col in BRAKE_PROFILE}, n_j, FASTEST_COLUMNS)
+    return frame.with_columns(**limits, **profile)
+
+
+def per_row(each: dict[str, Any], n_j: int, schema: dict[str, Any] = SEGMENT_SCHEMA) -> dict[str, pl.Series]:
     """Per-segment columns repeated on each of a segment's `n_j` joint rows, by one polars gather (one copy)."""
-    frame = pl.DataFrame(each, schema={c: SEGMENT_SCHEMA[c] for c in each})
+    frame = pl.DataFrame(each, schema={c: schema[c] for c in each})
     rows = pl.Series(np.repeat(np.arange(frame.height, dtype=np.uint32), n_j))
     return {s.name: s for s in frame.select(pl.all().gather(rows)).get_columns()}
 
@@ -258,10 +282,11 @@ def check_segments(frame: pl.DataFrame, columns: tuple[str, ...]) -> None:
     missing = [c for c in columns if c not in frame.columns]
     if missing or frame.is_empty():
         raise PtpError(f"{what}: {'missing column(s) ' + ', '.join(missing) if missing else 'no rows'}; plan it again")
-    wrong = [c for c in columns if not same_type(frame.schema[c], SEGMENT_SCHEMA[c])]
+    schema = {**SEGMENT_SCHEMA, **FASTEST_COLUMNS}
+    wrong = [c for c in columns if not same_type(frame.schema[c], schema[c])]
     if wrong:
         raise PtpError(f"{what}: column(s) {', '.join(wrong)} not of the segments schema's type; plan it again")
-    numbers = [c for c in columns if SEGMENT_SCHEMA[c] == pl.Float64]
+    numbers = [c for c in columns if schema[c] == pl.Float64]
     if not frame.select(pl.all_horizontal(pl.col(numbers).is_finite().fill_null(False)).all()).item():
         raise PtpError(f"{what}: empty, NaN or infinite values; plan it again")
     keys = [c for c in ("source", "method", "segment", "joint", "joint_index") if c in columns]
@@ -306,6 +331,11 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTraj
     max_joint = first["max_joint"].replace_strict(index, default=-1, return_dtype=pl.Int64).fill_null(-1).to_numpy()
     waypoints = np.vstack([grid("q_start"), grid("q_end")[-1:]])
     profiles = Profiles(**{field: column(col) for field, col in PROFILE_COLUMNS.items()})
+    braking = None
+    if BRAKE_PROFILE[0] in frame.columns and frame[BRAKE_PROFILE[0]][0] is not None:  # on uneven profiles
+        check_segments(frame, (*BRAKE_LIMITS, *BRAKE_PROFILE))
+        profiles = UnevenProfiles(**vars(profiles), **{col: column(col) for col in BRAKE_PROFILE})
+        braking = SegmentLimits(grid("v_limit"), *(grid(col) for col in BRAKE_LIMITS))
     return Trajectory(
         joint_names=names,
         waypoints=waypoints,
@@ -316,6 +346,7 @@ def trajectory_from_segments(frame: pl.DataFrame) -> Trajectory | ContinuousTraj
         planned=SegmentLimits(*(column(c)[:, None] for c in ("planned_velocity", "planned_acceleration", "planned_jerk"))),
         profiles=profiles,
         start_times=column("start_time"),
+        braking=braking,
     )
 
 
@@ -343,7 +374,7 @@ def continuous_segments_frame(traj: ContinuousTrajectory, source: str, run: RunP
         "deviation_end": traj.deviation[1:].ravel(), "tolerance_end": traj.tolerance[1:].ravel(),
     })
     data.update(run.columns())
-    return framed(data, SEGMENT_SCHEMA)
+    return run.fastest(framed(data, SEGMENT_SCHEMA))
 
 
 def phase_lists(values: np.ndarray, rows: int) -> pl.Series:
@@ -431,7 +462,7 @@ def write_plan(
         raise PtpError(f"{out}: exists and is not a folder; give --out a folder to write the results in")
     paths = plan_paths(out)
     frames = {  # all built before any is written, so an error here writes nothing
-        paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs]),
+        paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs], how="diagonal_relaxed"),
         paths["samples"]: pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
         paths["verify"]: pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
@@ -449,9 +480,10 @@ def write_rechecks(results: list, out_dir: Path) -> None:
     """Write the reports of `ptp verify` as verify<part>.parquet, beside each segments<part>.parquet of `out_dir`."""
     parts: dict[Path, list] = {}
     for r in results:
-        parts.setdefault(r.segments, []).append(verify_frame(r.report, r.source, run_parameters(r.robot, r.config, r.accel, r.tolerance, r.torque_safe)))
+        run = run_parameters(r.robot, r.config, r.accel, r.tolerance, r.torque_safe, r.torque_fastest)
+        parts.setdefault(r.segments, []).append(verify_frame(r.report, r.source, run))
     for segments, frames in parts.items():
-        write_atomic(pl.concat(frames), companion(segments, "verify"))
+        write_atomic(pl.concat(frames, how="diagonal_relaxed"), companion(segments, "verify"))
 
 
 # Batch runs (`ptp batch`, batch/): one row per input and method of a job's latest run.
@@ -530,4 +562,4 @@ def verify_frame(report: Any, source: str, run: RunParameters = UNKNOWN) -> pl.D
         "time": flat(report.time), "passed": flat(report.passed),
     }
     data.update(run.columns())
-    return framed(data, VERIFY_SCHEMA)
+    return run.fastest(framed(data, VERIFY_SCHEMA))

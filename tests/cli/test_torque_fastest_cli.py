@@ -91,3 +91,45 @@ def test_as_a_subprocess_nothing_reaches_stderr(tmp_path):
     proc = cron("plan", TABLE6, "-r", "puma560", "--torque-fastest", cwd=tmp_path)
     assert proc.returncode == 0 and proc.stderr == ""
     assert "torque-fastest: total 5.1862 s (the method's plan) -> " in proc.stdout
+
+
+def test_out_folder_rebuilds_the_uneven_plan_exactly_and_ptp_verify_gives_the_same_report(tmp_path):
+    import polars as pl
+
+    from ptp_tui.results import trajectory_from_segments
+
+    out = tmp_path / "out"
+    args = ["plan", str(TABLE6), "-r", "puma560", "--torque-fastest", "-m", "proposed", "-m", "reference", "--json"]
+    planned = runner.invoke(app, [*args, "-o", str(out)])
+    assert planned.exit_code == 0, planned.output
+    segments = pl.read_parquet(out / "segments.parquet")
+    assert segments["torque_fastest"].all() and segments["brake_t_acc"].null_count() == 0
+    fast = json.loads(planned.stdout)["torque_fastest"]
+    for f, group in zip(fast, segments.partition_by("method", maintain_order=True)):
+        traj = trajectory_from_segments(group)
+        assert traj.total_time == f["time_after"]  # the uneven profile rebuilt to the bit
+        first = group.filter(pl.col("segment") == 1, pl.col("joint") == f["segments"][0]["joint"]).row(0, named=True)
+        if group["method"][0] == "reference":  # plans every joint on the smallest of the segment's limits
+            continue
+        assert first["brake_a_limit"] == f["segments"][0]["braking_acceleration"]
+        assert first["a_limit"] == f["segments"][0]["speeding_acceleration"]
+    checked = runner.invoke(app, ["verify", str(out), "--json"])
+    assert checked.exit_code == 0, checked.output
+    again = {r["method"]: r for r in json.loads(checked.stdout)}
+    for report in json.loads(planned.stdout)["verification"]:
+        assert again[report["method"]]["passed"] and again[report["method"]]["peaks"] == report["peaks"]
+    verify = pl.read_parquet(out / "verify.parquet")
+    assert verify["torque_fastest"].all() and "braking_acceleration" in verify["quantity"].to_list()
+    rewritten = runner.invoke(app, ["verify", str(out), "--write", "--brief"])
+    assert rewritten.exit_code == 0 and pl.read_parquet(out / "verify.parquet").equals(verify)
+
+
+def test_other_runs_keep_their_columns(tmp_path):
+    import polars as pl
+
+    from ptp_tui.results import SEGMENT_SCHEMA, VERIFY_SCHEMA
+
+    proc = cron("plan", TABLE6, "-r", "puma560", "--torque-safe", "-o", tmp_path / "out", cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert pl.read_parquet(tmp_path / "out" / "segments.parquet").columns == list(SEGMENT_SCHEMA)
+    assert pl.read_parquet(tmp_path / "out" / "verify.parquet").columns == list(VERIFY_SCHEMA)
