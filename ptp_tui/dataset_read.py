@@ -95,7 +95,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
     others it lists whose part is missing; a run skipped as unchanged is a success of an earlier run."""
     import polars as pl
 
-    from ptp_tui.results import RUN_COLUMNS, RunParameters
+    from ptp_tui.results import FASTEST_RUN, RUN_COLUMNS, RunParameters
 
     try:
         frame = pl.read_parquet(runs)
@@ -111,7 +111,7 @@ def list_batch(runs: Path, files: set[Path]) -> tuple[list[Written], int]:
         if file not in files:
             missing += 1
             continue
-        values = tuple(map(row.get, RUN_COLUMNS))
+        values = tuple(map(row.get, (*RUN_COLUMNS, *FASTEST_RUN)))
         run = known.get(values) or known.setdefault(values, RunParameters(*values))
         out.append(Written(row["source"], row["method"], run, row.get("blend"), file, row["n_segments"], row["total_time"]))
     return out, missing

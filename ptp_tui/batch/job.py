@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 REQUIRED_KEYS = ("name", "robot", "inputs", "output")
 JOB_KEYS = {
     *REQUIRED_KEYS, "config", "methods", "accel", "blend", "tolerance", "rate", "verify", "degrees", "torque_safe",
+    "torque_fastest",
 }
 
 
@@ -43,12 +44,13 @@ class Job:
     verify: bool = True
     degrees: bool = False
     torque_safe: bool = False  # point-to-point segments beyond rated torque slowed until they pass (torque_safe.py)
+    torque_fastest: bool = False  # point-to-point plans as fast as rated torque allows (torque_fastest.py)
 
     @property
     def options(self) -> PlanOptions:
         """How every input of the job is planned, as `ptp plan` takes it."""
         return PlanOptions(self.methods, self.config, self.accel, self.blend, self.tolerance, self.rate,
-                           self.torque_safe, self.verify, self.degrees)
+                           self.torque_safe, self.verify, self.degrees, self.torque_fastest)
 
 
 def read_job(path: str | Path) -> Job:
@@ -88,6 +90,7 @@ def read_job(path: str | Path) -> Job:
         verify=_flag(path, "verify", raw.get("verify", True)),
         degrees=_flag(path, "degrees", raw.get("degrees", False)),
         torque_safe=_flag(path, "torque_safe", raw.get("torque_safe", False)),
+        torque_fastest=_flag(path, "torque_fastest", raw.get("torque_fastest", False)),
     )
 
 
@@ -200,15 +203,17 @@ def prepare(job: Job) -> Batch:
         )
     if not robot.has_dynamics:
         robot.config(job.config)
-    if job.torque_safe and not robot.has_dynamics:
-        raise PtpError(f"job {job.name}: torque_safe needs a robot with a dynamic model (a URDF); {robot.name} has none")
+    for key in ("torque_safe", "torque_fastest"):
+        if getattr(job, key) and not robot.has_dynamics:
+            raise PtpError(f"job {job.name}: {key} needs a robot with a dynamic model (a URDF); {robot.name} has none")
     params = {
         "version": __version__, "robot": robot_digest(robot.folder), "config": job.config, "accel": job.accel,
         "blend": job.blend, "tolerance": job.tolerance, "methods": job.methods, "rate": job.rate,
         "verify": job.verify, "degrees": job.degrees, "torque_safe": job.torque_safe,
+        **({"torque_fastest": True} if job.torque_fastest else {}),  # other jobs keep their fingerprints
     }
     fingerprint = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()
-    run = run_parameters(robot, job.config, job.accel, job.tolerance, job.torque_safe)
+    run = run_parameters(robot, job.config, job.accel, job.tolerance, job.torque_safe, job.torque_fastest)
     return Batch(job, robot.folder, expand_inputs(job), fingerprint, run)
 
 

@@ -84,7 +84,8 @@ def write_part(
         fresh = [p.frames[table] for p in planned.values() if table in p.frames]
         hashes = {**keep, **{s: p.key for s, p in planned.items() if table in p.frames}}
         if hashes:
-            frames[paths[table]] = pl.concat([*rows, *fresh]).sort("source", maintain_order=True)
+            # diagonal: a torque_fastest job's rows carry more columns (results.FASTEST_COLUMNS) than others'
+            frames[paths[table]] = pl.concat([*rows, *fresh], how="diagonal_relaxed").sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
         runs = {s: state.runs[s] for s in kept if s in state.runs}

@@ -65,7 +65,8 @@ def write_runs(batch: Batch, outcomes: tuple[Outcome, ...]) -> None:
         [row for o in outcomes for row in o.rows], job=job.name, blend=job.blend, tolerance=job.tolerance,
         rate=job.rate, verify=job.verify, degrees=job.degrees, torque_safe=job.torque_safe,
     )
-    write_atomic(pl.concat([rows, earlier_runs(batch, rows.schema)]), job.output / RUNS)
+    earlier = earlier_runs(batch, rows.schema)  # a torque_fastest job's rows add that column (results.FASTEST_RUN)
+    write_atomic(pl.concat([batch.run.fastest(rows), earlier], how="diagonal_relaxed"), job.output / RUNS)
 
 
 def earlier_runs(batch: Batch, schema: Any) -> Any:

@@ -198,14 +198,14 @@ def plan_input(batch: Batch, item: Input, key: str, ready: Prepared | None = Non
             rows[method] = replace(rows[method], status="error", error=f"{method}: verification failed: {worst}")
     if reports:
         frames["verify"] = pl.concat([verify_frame(r, item.source, batch.run) for r in reports])
-    frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs])
+    frames["segments"] = pl.concat([segments_frame(t, item.source, batch.run) for t in trajs], how="diagonal_relaxed")
     return Planned(key, tuple(rows[m] for m in job.methods), frames)
 
 
 def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Prepared | None) -> tuple[Any, float]:
     """One method's trajectory of an input (taken from `ready` if planned together) and its planning time (s)."""
     from ptp_tui.api import plan_robot
-    from ptp_tui.pipeline import make_torque_safe
+    from ptp_tui.pipeline import make_fastest, make_torque_safe
 
     job = batch.job
     start = time.perf_counter()
@@ -218,6 +218,10 @@ def plan_method(batch: Batch, robot: Any, positions: Any, method: str, ready: Pr
         start = time.perf_counter()
         (safe,) = make_torque_safe(robot, [traj], job.options)
         traj, seconds = safe.trajectory, seconds + time.perf_counter() - start
+    if job.torque_fastest:
+        start = time.perf_counter()
+        (fast,) = make_fastest(robot, [traj], job.options)
+        traj, seconds = (traj if fast is None else fast.trajectory), seconds + time.perf_counter() - start
     return traj, seconds
 _robots: dict[Path, Any] = {}
 
