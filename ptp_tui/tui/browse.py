@@ -41,7 +41,8 @@ class RunsTable(PagedTable):
 
 def _run_row(i: int, run: Run) -> list:
     robot = run.robot.name + (f" {run.config}" if run.config else "") if run.robot else "?"
-    method = run.method + (f" ({run.blend})" if run.continuous else "") + (" safe" if run.torque_safe else "")
+    mode = " safe" if run.torque_safe else " fastest" if run.torque_fastest else ""
+    method = run.method + (f" ({run.blend})" if run.continuous else "") + mode
     changed = f"was {run.original.total_time:.4f}" if run.original else ""
     return [i + 1, short_source(run.source), method, run.n_segments, number(run.total_time), robot, changed]
 

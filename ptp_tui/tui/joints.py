@@ -20,6 +20,7 @@ class JointsTable(View, Table):
     the joint, so it stays in sight on a narrow terminal."""
 
     POINT_TO_POINT = ("joint", "Δq rad", "DSF", "v lim", "a lim", "j lim", "VSF", "ASF", "JSF")
+    UNEVEN = ("joint", "Δq rad", "DSF", "v lim", "a lim", "brake a", "j lim", "VSF", "ASF", "JSF")  # --torque-fastest
     CONTINUOUS = ("joint", "Δq rad", "v lim", "a lim", "j lim", "end q'", "end q''", "end dev")
     TORQUE = ("τ/rated",)
     POSITIONS = ("q0 rad", "q1 rad")
@@ -35,12 +36,14 @@ class JointsTable(View, Table):
         traj = run.trajectory
         report = run.verification if chosen.checked else None
         torque = run.has_torque
-        head = self.CONTINUOUS if run.continuous else self.POINT_TO_POINT
+        braking = None if run.continuous else traj.braking  # the braking halves' own limits (uneven profiles)
+        head = self.CONTINUOUS if run.continuous else self.POINT_TO_POINT if braking is None else self.UNEVEN
         self.set_columns((head[0], *(self.TORQUE if torque else ()), *head[1:], *self.POSITIONS))
         lim = traj.limits
         rows = []
         for i, name in enumerate(traj.joint_names):
-            limits = [limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), limit(lim.jerk[k, i])]
+            brake = [] if braking is None else [limit(braking.acceleration[k, i])]
+            limits = [limit(lim.velocity[k, i]), limit(lim.acceleration[k, i]), *brake, limit(lim.jerk[k, i])]
             if run.continuous:
                 end = traj.passing
                 middle = [

@@ -47,6 +47,7 @@ class Run:
     zone: Zone | None = None  # the tolerance of zone blending (None: through, or not known)
     tolerance: str | None = None  # that tolerance as the user wrote it (`--tolerance`)
     torque_safe: bool = False  # slowed where needed to stay within rated torque (`--torque-safe`)
+    torque_fastest: bool = False  # as fast as rated torque allows (`--torque-fastest`)
     original: Run | None = None  # the run as opened, when this one is a what-if change of it
     note: str = ""  # why the robot is unknown
 
@@ -96,12 +97,10 @@ class Run:
         """The verification report, or None and why it could not run (a motion too long to sample, say)."""
         if self.robot is None:
             return None, ""
-        from ptp_tui.limits import segment_limits
-        from ptp_tui.verify import verify
+        from ptp_tui.verify import verify_plan
 
-        try:
-            own = segment_limits(self.robot, self.trajectory.waypoints, self.config, self.accel)
-            return verify(self.trajectory, self.robot, own), ""
+        try:  # as `ptp plan` verifies: a torque-fastest plan against the bounds it was planned under
+            return verify_plan(self.robot, self.trajectory, self.config, self.accel), ""
         except PtpError as exc:
             return None, str(exc)
 
@@ -112,6 +111,7 @@ class Run:
             "method": self.method, "config": self.config, "accel": self.accel,
             "torque_margin": bot.torque_margin if bot else None, "accel_time": bot.accel_time if bot else None,
             "blend": self.blend, "tolerance": self.tolerance, "torque_safe": self.torque_safe,
+            "torque_fastest": self.torque_fastest,
         }
 
     def has(self, **settings: Any) -> bool:
@@ -127,7 +127,9 @@ class Run:
         """What the run was planned with, as its written results record it."""
         from ptp_tui.results import UNKNOWN, run_parameters
 
-        return run_parameters(self.robot, self.config, self.accel, self.tolerance, self.torque_safe) if self.robot else UNKNOWN
+        if self.robot is None:
+            return UNKNOWN
+        return run_parameters(self.robot, self.config, self.accel, self.tolerance, self.torque_safe, self.torque_fastest)
 
 
 class Session:
@@ -196,14 +198,15 @@ class Session:
         blend: str = "through",
         tolerance: str | None = None,
         torque_safe: bool = False,
+        torque_fastest: bool = False,
     ) -> Run:
         """`positions` planned on `robot` with `method`, as a run (the one way the TUI plans)."""
         config = None if robot.has_dynamics else (config or robot.default_config)
-        safe = torque_safe and robot.has_dynamics
-        options = plan_options(method, config, accel, blend, tolerance, safe)
+        safe, fast = (flag and robot.has_dynamics for flag in (torque_safe, torque_fastest))
+        options = plan_options(method, config, accel, blend, tolerance, safe, fast)
         traj = plan_file(robot, positions, options).runs[0].trajectory
         zone = parse_zone(tolerance) if blend == "zone" and tolerance is not None else None
-        return Run(source, traj, robot, config, accel, blend, zone, tolerance, safe)
+        return Run(source, traj, robot, config, accel, blend, zone, tolerance, safe, fast)
 
     def add_results(self, folder: str | Path) -> list[Run]:
         """Read every trajectory written under `folder` and add the runs."""
@@ -225,7 +228,7 @@ class Session:
             zone = parse_zone(tolerance) if blend == "zone" and tolerance else None
             runs.append(Run(
                 w.source, w, bot, w.run.config, w.run.accel or "paper", blend, zone, tolerance,
-                bool(w.run.torque_safe), note=note,
+                bool(w.run.torque_safe), bool(w.run.torque_fastest), note=note,
             ))
         self.runs.extend(runs)
         return runs
@@ -296,6 +299,7 @@ def replan(
     blend: str | None = None,
     tolerance: str | None = None,
     torque_safe: bool | None = None,
+    torque_fastest: bool | None = None,
 ) -> Run:
     """The run planned again on its waypoints with the given parameters changed."""
     if run.robot is None:
@@ -315,13 +319,16 @@ def replan(
         bot = replace(bot, accel_time=time)
     tolerance = run.tolerance if tolerance is None else (tolerance.strip() or None)
     safe = run.torque_safe if torque_safe is None else bool(torque_safe)
+    fast = run.torque_fastest if torque_fastest is None else bool(torque_fastest)
     return Session.planned(
-        run.source, run.trajectory.waypoints, bot, method, config or run.config, accel or run.accel, blend, tolerance, safe
+        run.source, run.trajectory.waypoints, bot, method, config or run.config, accel or run.accel, blend, tolerance,
+        safe, fast,
     )
 
 
 def plan_options(
-    method: str, config: str | None, accel: str, blend: str, tolerance: str | None, torque_safe: bool
+    method: str, config: str | None, accel: str, blend: str, tolerance: str | None, torque_safe: bool,
+    torque_fastest: bool = False,
 ) -> PlanOptions:
     """The options of planning one run, checked as `ptp plan` checks its own (options.check_options): blend and
     tolerance count for the continuous method only, the tolerance for zone blending only."""
@@ -329,6 +336,7 @@ def plan_options(
     options = PlanOptions(
         (method,), config, accel, blend if continuous else "through",
         tolerance if continuous and blend == "zone" else None, torque_safe=torque_safe, verify=False,
+        torque_fastest=torque_fastest,
     )
     return check_options(options, where="what-if")
 

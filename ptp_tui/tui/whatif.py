@@ -64,6 +64,8 @@ class NumberField(Field):
 SELECTS = {
     "wi-method": "method", "wi-config": "config", "wi-accel": "accel", "wi-blend": "blend", "wi-safe": "torque_safe",
 }
+FASTEST = "fastest"  # the torque-safe field's third value: --torque-fastest
+TORQUE_MODES = [("off", False), ("on", True), ("fastest", FASTEST)]
 TEXTS = {"wi-margin": "torque_margin", "wi-time": "accel_time", "wi-tolerance": "tolerance"}
 
 
@@ -115,7 +117,7 @@ class WhatIfPanel(View, Vertical):
             yield Label("accel time s")
             yield NumberField(0.01, 0.01, 10.0, id="wi-time")
             yield Label("torque-safe")
-            yield Select([("off", False), ("on", True)], allow_blank=False, compact=True, id="wi-safe")
+            yield Select(TORQUE_MODES, allow_blank=False, compact=True, id="wi-safe")
             yield Label("blend")
             yield Select([(b, b) for b in BLEND_NAMES], allow_blank=False, compact=True, id="wi-blend")
             yield Label("tolerance")
@@ -153,7 +155,7 @@ class WhatIfPanel(View, Vertical):
                 config.value = run.config
             self.query_one("#wi-accel", Select).value = run.accel
             self.query_one("#wi-blend", Select).value = run.blend
-            self.query_one("#wi-safe", Select).value = run.torque_safe
+            self.query_one("#wi-safe", Select).value = FASTEST if run.torque_fastest else run.torque_safe
             texts = (("#wi-margin", bot and bot.torque_margin), ("#wi-time", bot and bot.accel_time))
             for wid, value in (*texts, ("#wi-tolerance", run.tolerance)):
                 field = self.query_one(wid, Input)
@@ -188,7 +190,8 @@ class WhatIfPanel(View, Vertical):
             return
         wanted = {**self.run.settings(), **changes}
         try:
-            plan_options(*(wanted[k] for k in ("method", "config", "accel", "blend", "tolerance", "torque_safe")))
+            keys = ("method", "config", "accel", "blend", "tolerance", "torque_safe", "torque_fastest")
+            plan_options(*(wanted[k] for k in keys))
         except PtpError as exc:
             self.show_error(str(exc))
             return
@@ -202,6 +205,9 @@ class WhatIfPanel(View, Vertical):
         if event.select.id == "wi-blend" and event.value == "zone" and not tolerance.value.strip():
             tolerance.disabled = False
             tolerance.focus()  # the check's message says what to type
+        if event.select.id == "wi-safe":  # one field for the two modes, which exclude each other
+            self.ask(torque_safe=event.value is True, torque_fastest=event.value == FASTEST)
+            return
         self.ask(**{SELECTS[event.select.id]: event.value})
 
     @on(Input.Submitted)
