@@ -133,3 +133,23 @@ def test_other_runs_keep_their_columns(tmp_path):
     assert proc.returncode == 0 and proc.stderr == ""
     assert pl.read_parquet(tmp_path / "out" / "segments.parquet").columns == list(SEGMENT_SCHEMA)
     assert pl.read_parquet(tmp_path / "out" / "verify.parquet").columns == list(VERIFY_SCHEMA)
+
+
+def test_written_outputs_are_deterministic_and_table6_without_the_flag_keeps_its_bits(tmp_path):
+    import polars as pl
+
+    from ptp_tui.results import trajectory_from_segments
+
+    frames = []
+    for name in ("a", "b"):
+        result = runner.invoke(app, ["plan", str(TABLE6), "-r", "ur5e", "--torque-fastest", "-o", str(tmp_path / name)])
+        assert result.exit_code == 0, result.output
+        frames.append({t: pl.read_parquet(tmp_path / name / f"{t}.parquet") for t in ("segments", "samples", "verify")})
+    assert all(frames[0][t].equals(frames[1][t]) for t in frames[0])
+    plain = runner.invoke(app, ["plan", str(TABLE6), "-r", "paper6", "-c", "C", "-m", "proposed", "-m", "reference",
+                                "--rate", "0", "-o", str(tmp_path / "plain")])
+    assert plain.exit_code == 0, plain.output
+    segments = pl.read_parquet(tmp_path / "plain" / "segments.parquet")
+    totals = [trajectory_from_segments(g).total_time.hex() for g in segments.partition_by("method", maintain_order=True)]
+    assert totals == ["0x1.15a1b68c43c79p+2", "0x1.b60d9eaa87e56p+2"]  # 4.3380 s and 6.8446 s, as before
+    assert not {"torque_fastest", "brake_t_acc"} & set(segments.columns)
