@@ -137,7 +137,7 @@ class RunParameters:
     urdf_limits: str | None = None
     tolerance: str | None = None
     torque_safe: bool | None = None
-    torque_fastest: bool | None = None
+    torque_fastest: bool | None = None  # True, or None: not a --torque-fastest run (FASTEST_RUN)
 
     def columns(self) -> dict[str, pl.Expr]:
         """The RUN_COLUMNS, each repeated on every row of a frame (null where unknown)."""
@@ -208,7 +208,8 @@ def run_parameters(
     return RunParameters(
         robot.name, str(robot.folder.resolve()),
         None if robot.has_dynamics else (config or robot.default_config), accel if robot.has_dynamics else None,
-        robot.torque_margin, robot.accel_time, robot.urdf_limits, tolerance, torque_safe, torque_fastest,
+        robot.torque_margin, robot.accel_time, robot.urdf_limits, tolerance, torque_safe,
+        torque_fastest or None,  # other runs record nothing of it (their tables and runs rows as before)
     )
 
 
