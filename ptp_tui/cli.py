@@ -463,6 +463,7 @@ def batch(
     torque_safe: Annotated[
         bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
     ] = False,
+    torque_fastest: TorqueFastestOpt = False,
     workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
     executor: Annotated[
         str, typer.Option("--executor", help="local (this machine's processes) or dask (a Dask cluster).")
@@ -494,7 +495,7 @@ def batch(
     from ptp_tui.config import from_config
 
     options = (zone, rate, degrees, verify, torque_safe, out, from_config(ctx))
-    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))
+    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options, torque_fastest=torque_fastest))
     ready = guarded(2, lambda: prepare(job))
     typer.echo(
         f"{stamp()} job {job.name}: {len(ready.inputs)} inputs, {', '.join(job.methods)}, "
@@ -521,7 +522,7 @@ def signal_name(signum: int) -> str:
 def batch_job(
     targets: list[str], robot: str | None, config: str | None, method: list[str] | None, accel: str | None,
     zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, torque_safe: bool,
-    out: Path | None, configured: frozenset[str] = frozenset(),
+    out: Path | None, configured: frozenset[str] = frozenset(), torque_fastest: bool = False,
 ) -> Any:
     """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags
     (`configured`: the options set by the config file, which a job file overrides)."""
@@ -535,7 +536,8 @@ def batch_job(
             "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--blend": zone[0],
             "--tolerance": zone[1], "--rate": rate, "--verify/--no-verify": verify, "--out": out,
         }
-        switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None}
+        switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None,
+                    "--torque-fastest": torque_fastest or None}
         named = {**flags, **switches}.items()
         given = [flag for flag, value in named if value is not None and option_name(flag) not in configured]
         if given:
@@ -545,7 +547,7 @@ def batch_job(
         raise PtpError("ptp batch: waypoint files need --robot (or give a job file, JOB.toml)")
     return direct_job(
         targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
-        verify is not False, zone[0] or "through", zone[1], torque_safe,
+        verify is not False, zone[0] or "through", zone[1], torque_safe, torque_fastest,
     )
 
 

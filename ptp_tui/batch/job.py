@@ -230,11 +230,12 @@ def robot_digest(folder: Path) -> str:
 def direct_job(
     patterns: list[str], robot: str, output: Path, config: str | None, methods: list[str] | None,
     accel: str, rate: float, degrees: bool, verify: bool, blend: str = "through", tolerance: str | None = None,
-    torque_safe: bool = False,
+    torque_safe: bool = False, torque_fastest: bool = False,
 ) -> Job:
     """A job from waypoint files or globs named on the command line (relative to the current folder)."""
     return check_job(
         "ptp batch", name="batch", robot=robot, inputs=tuple(patterns), folder=Path.cwd(), output=output.resolve(),
         config=config, methods=tuple(methods or ("proposed",)), accel=accel, rate=check_rate(rate, Naming("ptp batch")),
         degrees=degrees, verify=verify, blend=blend, tolerance=tolerance, torque_safe=torque_safe,
+        torque_fastest=torque_fastest,
     )

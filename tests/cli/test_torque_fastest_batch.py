@@ -61,3 +61,16 @@ def test_refused_jobs_are_one_line_exit_2_and_write_nothing(tmp_path, extra, rob
     proc = cron("batch", job, cwd=tmp_path)
     one_error_line(proc, 2, text)
     assert not (tmp_path / "out").exists()
+
+
+def test_waypoint_files_given_directly_take_the_flag(tmp_path):
+    write_job(tmp_path, "")
+    proc = cron("batch", "inputs/table6.csv", "-r", "puma560", "--torque-fastest", "-o", "direct", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert pl.read_parquet(tmp_path / "direct" / "runs.parquet")["torque_fastest"].to_list() == [True]
+    both = cron("batch", "inputs/table6.csv", "-r", "puma560", "--torque-fastest", "--torque-safe", "-o", "both",
+                cwd=tmp_path)
+    one_error_line(both, 2, "ptp batch: torque_safe and torque_fastest exclude each other")
+    over = cron("batch", "job.toml", "--torque-fastest", cwd=tmp_path)
+    one_error_line(over, 2, "job.toml: --torque-fastest apply to waypoint files given directly")
+    assert not (tmp_path / "both").exists() and not (tmp_path / "out").exists()
