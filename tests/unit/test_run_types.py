@@ -10,7 +10,7 @@ import polars as pl
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ptp_tui.results import RUN_COLUMNS, RUNS_SCHEMA, UNKNOWN, RunParameters, RunRow, run_parameters, runs_frame
+from ptp_tui.results import FASTEST_RUN, RUN_COLUMNS, RUNS_SCHEMA, UNKNOWN, RunParameters, RunRow, run_parameters, runs_frame
 from ptp_tui.robot import load_robot
 
 texts = st.none() | st.text(max_size=8)
@@ -23,8 +23,10 @@ rows = st.builds(RunRow, st.text(max_size=8), st.sampled_from(("proposed", "cont
 
 
 def test_the_parameters_are_the_run_columns_in_their_order():
-    assert tuple(f.name for f in fields(RunParameters)) == tuple(RUN_COLUMNS)
-    assert set(RunRow(*"smo", UNKNOWN).flat()) - {"robot_folder", "torque_margin", "accel_time"} <= set(RUNS_SCHEMA)
+    # torque_fastest: a column of --torque-fastest runs' tables only (results.FASTEST_RUN)
+    assert tuple(f.name for f in fields(RunParameters)) == (*RUN_COLUMNS, *FASTEST_RUN)
+    own = {"robot_folder", "torque_margin", "accel_time", *FASTEST_RUN}
+    assert set(RunRow(*"smo", UNKNOWN).flat()) - own <= set(RUNS_SCHEMA)
 
 
 def test_a_plan_records_its_robot_config_for_tabulated_and_accel_for_dynamic_robots():
