@@ -185,6 +185,15 @@ class Trajectory:
         return np.unique(np.concatenate([grid[grid <= total], self.phase_times()]))
 
 
+def limit_envelope(traj: Any) -> SegmentLimits:
+    """Per segment and joint the largest limit anywhere in it: a trajectory's `limits`, or on uneven profiles
+    (`plan_uneven`) the larger of its two halves' (what a plot draws as the segment's bound)."""
+    braking = getattr(traj, "braking", None)
+    if braking is None:
+        return traj.limits
+    return SegmentLimits(*map(np.maximum, traj.limits.quantities(), braking.quantities()))
+
+
 def scale_factors(limit: np.ndarray, dsf: np.ndarray, max_joint: np.ndarray) -> np.ndarray:
     """Per-joint scale factor of eqs. 19-21: limit_i / (limit_j * |DSF_i|) where that exceeds limit_i, else 1."""
     rows = np.arange(limit.shape[0])

@@ -10,6 +10,7 @@ from matplotlib.figure import Figure
 from ptp_tui.errors import PtpError
 from ptp_tui.export.grid import QUANTITIES as MOTION, evaluate_at, unit, unit_scale
 from ptp_tui.export.written import Written
+from ptp_tui.planner import limit_envelope
 
 QUANTITIES = (*MOTION, "torque")
 # Okabe and Ito's colour-blind-safe palette, its darkest six first (the yellow is too light on white).
@@ -80,7 +81,7 @@ def _series(item: Written, quantity: str, t: np.ndarray, degrees: bool) -> tuple
         return values, _steady(traj.total_time, low * scale, high * scale), label
     if traj.n_segments == 0:
         return values, None, label
-    bound = traj.limits.quantities()[order - 1] * scale
+    bound = limit_envelope(traj).quantities()[order - 1] * scale  # uneven profiles: the larger half's
     edges = traj.waypoint_times
     return values, (edges, -_last_again(bound), _last_again(bound)), label
 

@@ -15,6 +15,7 @@ from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import Static
 
+from ptp_tui.planner import limit_envelope
 from ptp_tui.tui.session import Run
 from ptp_tui.tui.view import Chosen, View
 
@@ -78,7 +79,8 @@ def limit_lines(run: Run, quantity: str, joint: int, samples: int = SAMPLES) -> 
         low, high = run.robot.position_limits
         edge = np.array([ends[0], ends[-1]])
         return [(edge, np.full(2, bound[joint])) for bound in (low, high) if np.isfinite(bound[joint])]
-    limit = {"velocity": traj.limits.velocity, "acceleration": traj.limits.acceleration, "jerk": traj.limits.jerk}
+    bounds = limit_envelope(traj)  # on uneven profiles (--torque-fastest) the larger half's
+    limit = {"velocity": bounds.velocity, "acceleration": bounds.acceleration, "jerk": bounds.jerk}
     levels = limit[quantity][:, joint]
     if len(levels) > STEPS:  # more steps than the screen can show: the limit at evenly spaced times
         t = np.linspace(ends[0], ends[-1], samples)

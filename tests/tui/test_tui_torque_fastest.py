@@ -79,3 +79,18 @@ def test_the_app_shows_the_mode_the_braking_bounds_and_the_form(folder):
     braking = run.trajectory.braking.acceleration[0, 0]
     assert float(seen["row"][at]) == pytest.approx(braking, rel=1e-3)
     assert not np.array_equal(run.trajectory.limits.acceleration, run.trajectory.braking.acceleration)
+
+
+def test_the_plot_bounds_hold_both_halves(folder):
+    from ptp_tui.tui.plot import curves, limit_lines
+
+    session = Session()
+    (run,) = session.add_results(folder)
+    traj = run.trajectory
+    for joint in range(len(traj.joint_names)):
+        t, qdd = curves(run, "acceleration")
+        (lt, upper), _ = limit_lines(run, "acceleration", joint)
+        bound = np.interp(t, lt, upper)  # the dashed bound under every sample, inside each segment
+        inside = ~np.isin(t, traj.waypoint_times)
+        assert np.all(np.abs(qdd[inside, joint]) <= bound[inside] * (1 + 1e-9))
+    assert np.any(upper > np.repeat(traj.limits.acceleration[:, joint], 2))  # the braking half's bound is drawn
