@@ -91,8 +91,10 @@ def torque_fastest_plans(robot: Robot, trajs: list[Any], accel: str, rate: float
 
 
 def torque_fastest_summary(result: FastestPlan, take: np.ndarray | None = None) -> TorqueFastestSummary:
-    """The times before and after and, per segment (those at `take`, or all), its factors and bounds."""
-    traj, up, down = result.trajectory, result.speeding, result.braking
+    """The times before and after and, per segment (those at `take`, or all), its factors and the bounds its
+    halves were planned on (for the reference method the smallest of all joints', as segments.parquet has them)."""
+    traj = result.trajectory
+    up, down = traj.limits, traj.braking
     rows = np.arange(traj.n_segments) if take is None else take
     k, j = rows, np.maximum(traj.max_joint[rows], 0)
     columns = (result.factors[rows].T, up.velocity[k, j], up.acceleration[k, j], down.acceleration[k, j], up.jerk[k, j])

@@ -109,8 +109,6 @@ def test_out_folder_rebuilds_the_uneven_plan_exactly_and_ptp_verify_gives_the_sa
         traj = trajectory_from_segments(group)
         assert traj.total_time == f["time_after"]  # the uneven profile rebuilt to the bit
         first = group.filter(pl.col("segment") == 1, pl.col("joint") == f["segments"][0]["joint"]).row(0, named=True)
-        if group["method"][0] == "reference":  # plans every joint on the smallest of the segment's limits
-            continue
         assert first["brake_a_limit"] == f["segments"][0]["braking_acceleration"]
         assert first["a_limit"] == f["segments"][0]["speeding_acceleration"]
     checked = runner.invoke(app, ["verify", str(out), "--json"])
