@@ -156,6 +156,10 @@ AccelOpt = Annotated[
         **choices(ACCEL_NAMES),
     ),
 ]
+TorqueFastestOpt = Annotated[
+    bool,
+    typer.Option("--torque-fastest", help="Point-to-point plans as fast as rated torque allows (uneven profiles, no margin)."),
+]
 RateOpt = Annotated[
     float, typer.Option("--rate", metavar="HZ", help="Sample rate of samples.parquet in Hz (0: no samples).")
 ]
@@ -194,6 +198,7 @@ def plan(
     ] = False,
     blend: BlendOpt = "through",
     tolerance: ToleranceOpt = None,
+    torque_fastest: TorqueFastestOpt = False,
 ) -> None:
     """Plan a trajectory through a waypoint file, verify it and print it per segment (exit 1 if verification fails)."""
     from ptp_tui.api import trajectory_summary
@@ -203,12 +208,12 @@ def plan(
     from ptp_tui.robot_folder import load_robot
     from ptp_tui.waypoints import read_waypoints
 
-    wanted = PlanOptions(tuple(method or ()), config, accel, blend, tolerance, rate, torque_safe, verify, degrees)
+    wanted = PlanOptions(tuple(method or ()), config, accel, blend, tolerance, rate, torque_safe, verify, degrees, torque_fastest)
     options = guarded(2, lambda: check_options(wanted))
     if out is not None:
         guarded(2, lambda: refuse_own_output(waypoints, out))
     bot = guarded(2, lambda: load_robot(robot))
-    steps = 1 + len(options.methods) + torque_safe + verify + (out is not None)
+    steps = 1 + len(options.methods) + torque_safe + torque_fastest + verify + (out is not None)
     with progress(f"planning {waypoints.name}", steps) as step:  # a bar on a terminal only
         points = step(guarded(1, lambda: read_waypoints(waypoints, bot.joint_names, bot.position_limits, degrees, bot.prismatic)))
         planned = guarded(2, lambda: plan_file(bot, points.positions, options, step, sample_check(out, rate, str(waypoints))))
@@ -216,7 +221,7 @@ def plan(
         if out is not None:
             from ptp_tui.results import run_parameters, write_plan  # polars loads only when writing
 
-            run = run_parameters(bot, config, accel, tolerance, torque_safe)
+            run = run_parameters(bot, config, accel, tolerance, torque_safe, torque_fastest)
             step(guarded(1, lambda: write_plan(trajs, out, rate, str(waypoints), run, reports, bot)))
     from ptp_tui.report import shown_segments
 
@@ -225,6 +230,10 @@ def plan(
     header = {"robot": bot.name, "config": config or bot.default_config, "accel": accel if bot.has_dynamics else None}
     if as_json:
         checks = check_summaries(safe, reports)
+        if planned.fastest:
+            from ptp_tui.torque_fastest import torque_fastest_summary
+
+            checks = {"torque_fastest": [torque_fastest_summary(f).json() for f in planned.fastest], **checks}
         from ptp_tui.json_text import dumps
 
         plans = [s.json() for s in summaries]
@@ -235,6 +244,11 @@ def plan(
 
     for s in summaries:
         typer.echo(format_plan(s, bot.name, header["config"]))
+    if planned.fastest:
+        from ptp_tui.report import format_fastest
+        from ptp_tui.torque_fastest import torque_fastest_summary
+
+        typer.echo("".join(format_fastest(torque_fastest_summary(f, take), str(waypoints)) for f in planned.fastest), nl=False)
     echo_checks(safe, reports, str(waypoints))
     if len(summaries) > 1:
         typer.echo(format_comparison(summaries))
@@ -453,6 +467,7 @@ def batch(
     torque_safe: Annotated[
         bool, typer.Option("--torque-safe", help="Slow down segments beyond rated torque until they pass.")
     ] = False,
+    torque_fastest: TorqueFastestOpt = False,
     workers: Annotated[int, typer.Option("--workers", "-w", help="Processes to plan in.")] = 1,
     executor: Annotated[
         str, typer.Option("--executor", help="local (this machine's processes) or dask (a Dask cluster).")
@@ -484,7 +499,7 @@ def batch(
     from ptp_tui.config import from_config
 
     options = (zone, rate, degrees, verify, torque_safe, out, from_config(ctx))
-    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options))
+    job = guarded(2, lambda: batch_job(targets, robot, config, method, accel, *options, torque_fastest=torque_fastest))
     ready = guarded(2, lambda: prepare(job))
     typer.echo(
         f"{stamp()} job {job.name}: {len(ready.inputs)} inputs, {', '.join(job.methods)}, "
@@ -511,7 +526,7 @@ def signal_name(signum: int) -> str:
 def batch_job(
     targets: list[str], robot: str | None, config: str | None, method: list[str] | None, accel: str | None,
     zone: tuple[str | None, str | None], rate: float | None, degrees: bool, verify: bool | None, torque_safe: bool,
-    out: Path | None, configured: frozenset[str] = frozenset(),
+    out: Path | None, configured: frozenset[str] = frozenset(), torque_fastest: bool = False,
 ) -> Any:
     """The job of `ptp batch`: one job file as it is, or the waypoint files and globs with the flags
     (`configured`: the options set by the config file, which a job file overrides)."""
@@ -525,7 +540,8 @@ def batch_job(
             "--robot": robot, "--config": config, "--method": method, "--accel": accel, "--blend": zone[0],
             "--tolerance": zone[1], "--rate": rate, "--verify/--no-verify": verify, "--out": out,
         }
-        switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None}
+        switches = {"--degrees": degrees or None, "--torque-safe": torque_safe or None,
+                    "--torque-fastest": torque_fastest or None}
         named = {**flags, **switches}.items()
         given = [flag for flag, value in named if value is not None and option_name(flag) not in configured]
         if given:
@@ -535,7 +551,7 @@ def batch_job(
         raise PtpError("ptp batch: waypoint files need --robot (or give a job file, JOB.toml)")
     return direct_job(
         targets, robot, out or Path("out/batch"), config, method, accel or "paper", rate or 0.0, degrees,
-        verify is not False, zone[0] or "through", zone[1], torque_safe,
+        verify is not False, zone[0] or "through", zone[1], torque_safe, torque_fastest,
     )
 
 

@@ -91,7 +91,8 @@ def write_part(
         rows = old[table] if keep else []
         hashes = {**keep, **{s: p.key for s, p in planned.items() if p.holds(table)}}
         if hashes:
-            frames[paths[table]] = pl.concat([*rows, *fresh[table]]).sort("source", maintain_order=True)
+            # diagonal: a torque_fastest job's rows carry more columns (results.FASTEST_COLUMNS) than others'
+            frames[paths[table]] = pl.concat([*rows, *fresh[table]], how="diagonal_relaxed").sort("source", maintain_order=True)
             own[paths[table]] = {HASH_KEY: json.dumps(dict(sorted(hashes.items())))}
     if paths["segments"] in frames:
         runs = {s: state.runs[s] for s in kept if s in state.runs}
