@@ -161,18 +161,24 @@ class SlowedSegment:
 
 
 @dataclass(frozen=True)
-class TorqueSafeSummary:
-    """What `--torque-safe` changed in one method's plan: its time before and after and every slowed segment."""
+class TorqueChange:
+    """What a torque mode made of one method's plan: its time before and after (fields first in the JSON)."""
 
     method: str
     time_before: float
     time_after: float
-    time_cost: float
-    slowed: tuple[SlowedSegment, ...]
 
     def json(self) -> dict[str, Any]:
-        """As `ptp plan --torque-safe --json` prints it."""
+        """As `ptp plan --json` prints it under the mode's key."""
         return asdict(self)
+
+
+@dataclass(frozen=True)
+class TorqueSafeSummary(TorqueChange):
+    """What `--torque-safe` changed in one method's plan: its time before and after and every slowed segment."""
+
+    time_cost: float
+    slowed: tuple[SlowedSegment, ...]
 
 
 @dataclass(frozen=True)
@@ -192,14 +198,7 @@ class FastSegment:
 
 
 @dataclass(frozen=True)
-class TorqueFastestSummary:
+class TorqueFastestSummary(TorqueChange):
     """What `--torque-fastest` made of one method's plan: the paper's time, its own, and its bounds per segment."""
 
-    method: str
-    time_before: float
-    time_after: float
     segments: tuple[FastSegment, ...]
-
-    def json(self) -> dict[str, Any]:
-        """As `ptp plan --torque-fastest --json` prints it."""
-        return asdict(self)
