@@ -5,7 +5,8 @@ no samples, so the build is quick): one with this checkout's `ptp batch`, one wi
 --baseline (git archive, as wholeprocess.py runs it). Then times, whole-process with farm-bench
 (pair by pair, the earlier layout as B), a fresh `python` reading every row and column of
 `segments*.parquet` and of `runs*.parquet` by one glob with polars (`pl.scan_parquet(glob).collect()`),
-and with DuckDB (`CREATE TABLE t AS SELECT * FROM read_parquet(glob)`) if it is installed. Prints the file
+and with DuckDB if it is installed: copied into a table (`CREATE TABLE t AS SELECT * FROM read_parquet(glob)`)
+and scanned (every value of every column hashed in one query). Prints the file
 counts, the build times, and farm-bench's figures with the ratio A/B.
 
     python tests/benchmarks/bench_dataset_scan.py [--inputs 10000] [--baseline 5bddf59] [--runs 5]
@@ -29,6 +30,12 @@ READERS = {  # each reads every row and column of the files its one glob (argv[1
     "polars": "import sys, polars as pl; print(pl.scan_parquet(sys.argv[1]).collect().height)",
     "duckdb": "import sys, duckdb; duckdb.execute('CREATE TABLE t AS SELECT * FROM read_parquet(?)', sys.argv[1:]); "
               "print(duckdb.sql('SELECT count(*) FROM t').fetchall())",
+    # the same rows read and every value of every column hashed in one query, without copying them into
+    # DuckDB's own table format (what CREATE TABLE spends most of its time on)
+    "duckdb-scan": "import sys, duckdb; t = f'read_parquet({sys.argv[1]!r})'; "
+                   "cols = [r[0] for r in duckdb.sql(f'DESCRIBE SELECT * FROM {t}').fetchall()]; "
+                   "print(duckdb.sql('SELECT count(*), ' + ', '.join(f'bit_xor(hash(\"{c}\"))' for c in cols) "
+                   "+ f' FROM {t}').fetchall()[0][0])",
 }
 TABLES = ("segments", "runs")
 
@@ -66,7 +73,7 @@ def main() -> None:
             seconds = build(inputs, folder, source)
             files = len(list(folder.glob("*.parquet")))
             print(f"{name}: {args.inputs} inputs in {files} parquet files, written in {seconds:.1f} s", flush=True)
-        readers = ["polars", "duckdb"] if importlib.util.find_spec("duckdb") else ["polars"]
+        readers = ["polars", "duckdb", "duckdb-scan"] if importlib.util.find_spec("duckdb") else ["polars"]
         if len(readers) == 1:
             print("DuckDB is not installed: polars only")
         compare(new, old, args.runs, readers)
