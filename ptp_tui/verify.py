@@ -26,6 +26,7 @@ from ptp_tui.limits import segment_limits
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
+from ptp_tui.verify_chunks import Chunk, chunks
 
 TOLERANCE = 1e-9  # relative slack on every limit
 WAYPOINT_TOLERANCE = 1e-9  # rad: how close the motion must come to each waypoint
@@ -138,32 +139,43 @@ def verify(
 ) -> VerifyReport:
     """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones).
 
-    Samples are `check_times` at RATE and `rate` plus any given `times`. Torque is checked
-    only where the robot has a dynamic model and rated torques.
+    Samples are `check_times` at RATE and `rate` plus any given `times`, evaluated chunk by chunk of whole
+    segments (verify_chunks) so that memory stays bounded. Torque is checked only where the robot has a
+    dynamic model and rated torques.
     """
     n_seg = max(traj.n_segments, 1)
     limits = limits.per_segment(traj.n_segments, len(traj.joint_names))
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
-    t = check_times(traj, (RATE, rate), times=times)
-    state = traj.evaluate(t)
-    seg = traj.segment_at(t)
-    samples = {"velocity": (state.qd, vel), "acceleration": (state.qdd, acc), "jerk": (state.qddd, jerk)}
-    checked = list(LIMITS)
-    rated = _torque_limit(robot, "rated_torque")
-    if rated is not None:
-        tau = joint_torques(robot, state)
-        samples["torque"] = (tau, np.broadcast_to(rated, (n_seg, rated.size)))
-        checked.append("torque")
-        peak = _torque_limit(robot, "peak_torque")
-        if peak is not None:
-            samples["peak_torque"] = (tau, np.broadcast_to(peak, (n_seg, peak.size)))
-            checked.append("peak_torque")
-    worst = _sample_peaks(state.q, robot.position_limits, samples, t, seg, n_seg)
+    rated, peak = _torque_limit(robot, "rated_torque"), _torque_limit(robot, "peak_torque")
+    checked = [*LIMITS, *TORQUES[: 0 if rated is None else 1 + (peak is not None)]]
+    parts, n_samples = [], 0
+    for chunk in chunks(traj, (RATE, rate), PER_PHASE, EDGE, times):
+        part = slice(chunk.first, chunk.end)
+        parts.append(_chunk_peaks(traj, robot, chunk, (vel[part], acc[part], jerk[part]), rated, peak))
+        n_samples += chunk.times.size
+    worst = {name: tuple(np.concatenate([p[name][i] for p in parts]) for i in range(4)) for name in checked}
     worst.update(_continuity(traj, CONTINUITY_TOLERANCE, n_seg))
     checked += [*CONTINUITY, "waypoint"]
     worst["waypoint"] = _waypoints(traj, waypoint_tolerance, n_seg)
     stacked = [np.stack([worst[name][i] for name in checked]) for i in range(4)]
-    return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, int(t.size))
+    return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, n_samples)
+
+
+def _chunk_peaks(
+    traj: Motion, robot: Robot, chunk: Chunk, limits: tuple[np.ndarray, ...], rated: np.ndarray | None,
+    peak: np.ndarray | None,
+) -> dict[str, tuple[np.ndarray, ...]]:
+    """The worst samples of one chunk's segments (`limits` velocity, acceleration and jerk are theirs)."""
+    t, n = chunk.times, chunk.end - chunk.first
+    state = traj.evaluate(t)
+    seg = traj.segment_at(t) - chunk.first
+    samples = {name: (x, limit) for name, x, limit in zip(LIMITS[1:], (state.qd, state.qdd, state.qddd), limits)}
+    if rated is not None:
+        tau = joint_torques(robot, state)
+        samples["torque"] = (tau, np.broadcast_to(rated, (n, rated.size)))
+        if peak is not None:
+            samples["peak_torque"] = (tau, np.broadcast_to(peak, (n, peak.size)))
+    return _sample_peaks(state.q, robot.position_limits, samples, t, seg, n)
 
 
 def verify_plan(

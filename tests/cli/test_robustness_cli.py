@@ -301,7 +301,7 @@ def test_a_motion_too_long_to_verify(tmp_path):
     assert ptp("plan", BAD / "very_long_motion.csv", "-r", "paper6", "--rate", "0", "--no-verify").returncode == 0
 
 
-VERY_LONG_MOTION = "more than 3e+07; plan it in shorter waypoint files, or skip verification (--no-verify)"
+VERY_LONG_MOTION = "more than 3e+07; put waypoints between its ends, or skip verification (--no-verify)"
 
 
 @pytest.mark.parametrize(

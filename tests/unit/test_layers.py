@@ -22,7 +22,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("core math", ("profile", "planner", "motion", "continuous")),
     ("robot", ("robot", "robot_types", "robot_path", "robot_folder", "urdf", "dynamics", "rnea", "limits", "waypoints",
                "robot_check", "robot_init")),
-    ("verify", ("verify", "torque_safe", "torque_fastest", "verify_text")),
+    ("verify", ("verify_chunks", "verify", "torque_safe", "torque_fastest", "verify_text")),
     ("pipeline/dataset", ("options", "pipeline", "api", "results", "dataset", "dataset_read", "recheck", "consistency")),
     ("batch/export", ("batch", "export")),
     ("cli/tui", ("cli", "cli_errors", "cli_values", "__main__", "robot_cli", "export_commands", "tui")),
