@@ -258,11 +258,11 @@ def sample_check(out: Path | None, rate: float, source: str) -> Callable[[Sequen
     """With --out and samples: refuse, before verification, a rate too high for the motion to write."""
     if out is None or rate == 0:
         return None
-    from ptp_tui.results import check_sample_rows
+    from ptp_tui.results import check_segment_samples
 
     def check(trajs: Sequence[Any]) -> None:
         for t in trajs:
-            check_sample_rows(t, rate, source)
+            check_segment_samples(t, rate, source)
 
     return check
 

@@ -8,7 +8,7 @@ from it evaluates exactly like the one that was planned, at any rate.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, fields
 from datetime import datetime
 from pathlib import Path
@@ -163,11 +163,42 @@ def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
         )
 
 
+def check_segment_samples(traj: Motion, rate: float, source: str) -> None:
+    """Refuse, before any time is spent on it, a segment whose samples alone are more than MAX_SAMPLE_ROWS rows
+    (samples.parquet is written chunk by chunk of whole segments, `samples_chunked`; a segment is never split)."""
+    longest = float(np.max(traj.durations, initial=traj.total_time))
+    rows = (longest * rate + 1) * len(traj.joint_names)
+    if rows > MAX_SAMPLE_ROWS:
+        raise PtpError(
+            f"{source}: a segment of {longest:.6g} s sampled at {rate:g} Hz is {rows:.3g} rows, more than "
+            f"{MAX_SAMPLE_ROWS:.0e}; lower the sample rate, or use 0 (segments.parquet holds the exact trajectory)"
+        )
+
+
+def samples_chunked(trajs: list[Motion], rate: float, source: str, robot: Robot | None = None) -> pl.LazyFrame:
+    """The samples_frame of every trajectory, made chunk by chunk of whole segments as polars' streaming sink
+    pulls them (verify_chunks splits the times exactly): a samples.parquet of any length in bounded memory."""
+    from polars.io.plugins import register_io_source
+
+    from ptp_tui.verify_chunks import chunks
+
+    def rows(columns: list[str] | None, predicate: pl.Expr | None, n_rows: int | None, size: int | None) -> Iterator[pl.DataFrame]:
+        for traj in trajs:
+            for chunk in chunks(traj, (rate,), 1, 0.0):  # no points inside phases, no edges: sample_times' times
+                yield sample_rows(traj, chunk.times, source, robot)
+
+    return register_io_source(rows, schema=SAMPLE_SCHEMA)
+
+
 def samples_frame(traj: Trajectory, rate: float, source: str, robot: Robot | None = None) -> pl.DataFrame:
     """Long-format samples at `rate` Hz plus every phase boundary and waypoint time; on a `robot` with a model,
     the joint torque and its share of rated torque at each."""
     check_sample_rows(traj, rate, source)
-    t = traj.sample_times(rate)
+    return sample_rows(traj, traj.sample_times(rate), source, robot)
+
+
+def sample_rows(traj: Motion, t: np.ndarray, source: str, robot: Robot | None = None) -> pl.DataFrame:
+    """The samples table's rows at times `t` (sorted)."""
     state = traj.evaluate(t)
     n_t, n_j = state.q.shape
     torque, share = sample_torques(robot, state)
@@ -402,7 +433,7 @@ def write_atomic(frame: pl.DataFrame, path: Path, metadata: dict[str, str] | Non
 
 
 def write_all_atomic(
-    frames: dict[Path, pl.DataFrame], metadata: dict[str, str] | None = None,
+    frames: dict[Path, pl.DataFrame | pl.LazyFrame], metadata: dict[str, str] | None = None,
     before_rename: Callable[[], None] = lambda: None, own: dict[Path, dict[str, str]] | None = None,
 ) -> None:
     """Replace several parquet files together: each is written and synced under a temporary name in its folder
@@ -411,21 +442,24 @@ def write_all_atomic(
     `before_rename` runs once all are written (a worker checks there that it may still write). Every file
     carries the project version and its columns' units in its metadata, beside `metadata` and its `own`
     entries (by path). Any write error is a WriteError naming the file."""
-    def writer(path: Path, frame: pl.DataFrame) -> Callable[[Path], None]:
+    def writer(path: Path, frame: pl.DataFrame | pl.LazyFrame) -> Callable[[Path], None]:
         def write(tmp: Path) -> None:
             extra = {**table_metadata(frame), **(metadata or {}), **(own or {}).get(path, {})}
-            frame.write_parquet(tmp, metadata=extra, **PARQUET_OPTIONS)
+            if isinstance(frame, pl.LazyFrame):  # streamed: made chunk by chunk as it is written
+                frame.sink_parquet(tmp, metadata=extra, **PARQUET_OPTIONS)
+            else:
+                frame.write_parquet(tmp, metadata=extra, **PARQUET_OPTIONS)
         return write
 
     replace_all({Path(p): writer(Path(p), f) for p, f in frames.items()}, before_rename, (OSError, pl.exceptions.PolarsError))
 
 
-def table_metadata(frame: pl.DataFrame) -> dict[str, str]:
+def table_metadata(frame: pl.DataFrame | pl.LazyFrame) -> dict[str, str]:
     """The parquet metadata every table carries: ptp_version, ptp_units (column: unit, as JSON) and how
     segments are numbered."""
     from ptp_tui import __version__
 
-    units = {c: COLUMN_UNITS[c] for c in frame.columns if c in COLUMN_UNITS}
+    units = {c: COLUMN_UNITS[c] for c in frame.collect_schema().names() if c in COLUMN_UNITS}
     return {"ptp_version": __version__, "ptp_units": json.dumps(units), "ptp_segments": SEGMENT_NUMBERING}
 
 
@@ -443,7 +477,7 @@ def write_plan(
     paths = plan_paths(out)
     frames = {  # all built before any is written, so an error here writes nothing
         paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs]),
-        paths["samples"]: pl.concat([samples_frame(t, rate, source, robot) for t in trajs]) if rate > 0 else None,
+        paths["samples"]: samples_chunked(trajs, rate, source, robot) if rate > 0 else None,
         paths["verify"]: pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
     }
     try:

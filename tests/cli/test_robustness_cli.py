@@ -347,7 +347,7 @@ import errno
 import polars as pl
 real = pl.DataFrame.write_parquet
 calls = []
-def full_disk(self, file, *args, **kwargs):  # the second table's write runs out of space half-way
+def full_disk(self, file, *args, **kwargs):  # the second frame written (verify.parquet; samples stream) runs out half-way
     calls.append(file)
     if len(calls) == 2:
         real(self.head(1), file)
@@ -363,7 +363,7 @@ def test_full_disk_keeps_the_earlier_results_and_leaves_no_partial_file(tmp_path
     assert first.returncode == 0, first.stderr
     before = digests(out)
     proc = ptp("plan", ROOT / "jobs" / "table6.csv", "-r", "paper6", "-o", out, prefix=FULL_DISK)
-    refused(proc, 1, f"cannot write results: {out / 'samples.parquet'}: No space left on device")
+    refused(proc, 1, f"cannot write results: {out / 'verify.parquet'}: No space left on device")
     assert digests(out) == before  # the old segments, samples and verify tables, whole and unchanged
 
 
