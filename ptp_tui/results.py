@@ -166,7 +166,7 @@ def check_sample_rows(traj: Trajectory, rate: float, source: str) -> None:
 def check_segment_samples(traj: Motion, rate: float, source: str) -> None:
     """Refuse, before any time is spent on it, a segment whose samples alone are more than MAX_SAMPLE_ROWS rows
     (samples.parquet is written chunk by chunk of whole segments, `samples_chunked`; a segment is never split)."""
-    longest = float(np.max(traj.durations, initial=traj.total_time))
+    longest = float(np.max(traj.durations, initial=0.0))
     rows = (longest * rate + 1) * len(traj.joint_names)
     if rows > MAX_SAMPLE_ROWS:
         raise PtpError(

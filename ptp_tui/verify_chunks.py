@@ -15,7 +15,7 @@ import numpy as np
 from ptp_tui.errors import PtpError
 from ptp_tui.motion import Motion
 
-CHUNK_TIMES = 400_000  # sample times one chunk aims at (about 150 MB of states, torques and scores for 6 joints)
+CHUNK_TIMES = 50_000  # sample times one chunk aims at (about 20 MB of states, torques and scores for 6 joints)
 MAX_SEGMENT_ROWS = 30_000_000  # sample times x joints of one segment, which cannot be split (about 3.5 GB)
 PAD = 1e-3  # s: candidate times are made this far beyond a chunk's ends, then kept by their owning segment
 
