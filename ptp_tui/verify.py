@@ -148,13 +148,14 @@ def verify(
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
     rated, peak = _torque_limit(robot, "rated_torque"), _torque_limit(robot, "peak_torque")
     checked = [*LIMITS, *TORQUES[: 0 if rated is None else 1 + (peak is not None)]]
-    parts, n_samples = [], 0
+    parts, runs, n_samples = [], [], 0
     for chunk in chunks(traj, (RATE, rate), PER_PHASE, EDGE, times):
         part = slice(chunk.first, chunk.end)
         parts.append(_chunk_peaks(traj, robot, chunk, (vel[part], acc[part], jerk[part]), rated, peak))
+        runs.append((chunk.first, chunk.end))
         n_samples += chunk.times.size
     worst = {name: tuple(np.concatenate([p[name][i] for p in parts]) for i in range(4)) for name in checked}
-    worst.update(_continuity(traj, CONTINUITY_TOLERANCE, n_seg))
+    worst.update(_continuity(traj, CONTINUITY_TOLERANCE, runs))
     checked += [*CONTINUITY, "waypoint"]
     worst["waypoint"] = _waypoints(traj, waypoint_tolerance, n_seg)
     stacked = [np.stack([worst[name][i] for name in checked]) for i in range(4)]
@@ -380,8 +381,23 @@ def _group_argmax(score: np.ndarray, seg: np.ndarray, n_seg: int) -> np.ndarray:
     return best
 
 
-def _continuity(traj: Motion, tolerance: float, n_seg: int) -> dict[str, tuple[np.ndarray, ...]]:
-    """Jumps of q, qd and qdd across every interior phase boundary.
+def _continuity(traj: Motion, tolerance: float, runs: list[tuple[int, int]]) -> dict[str, tuple[np.ndarray, ...]]:
+    """Jumps of q, qd and qdd across every interior phase boundary, checked run by run of segments [first, end)
+    (each boundary with the segment that owns it; both sides are evaluated wherever they fall)."""
+    bounds = traj.phase_times()
+    bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
+    seg = traj.segment_at(bounds)
+    parts = []
+    for first, end in runs:
+        a, b = np.searchsorted(seg, (first, end))
+        parts.append(_jumps(traj, tolerance, bounds[a:b], seg[a:b] - first, end - first))
+    return {name: tuple(np.concatenate([p[name][i] for p in parts]) for i in range(4)) for name in CONTINUITY}
+
+
+def _jumps(
+    traj: Motion, tolerance: float, bounds: np.ndarray, seg: np.ndarray, n_seg: int
+) -> dict[str, tuple[np.ndarray, ...]]:
+    """Jumps of q, qd and qdd across the phase `bounds` owned by `n_seg` segments (`seg` of each, from 0).
 
     Each side is extrapolated to the boundary from EDGE away with its own derivatives
     (exact for the piecewise-cubic motion of a jerk-limited profile), so a continuous
@@ -390,10 +406,7 @@ def _continuity(traj: Motion, tolerance: float, n_seg: int) -> dict[str, tuple[n
     derivative: a 7e5 rad/s^3 jerk at t = 16 s moves qdd by 5e-9 rad/s^2 per 2 ulp. A trajectory that
     places its phase boundaries only to within `time_rounding` s (its sums of phase times) adds that.
     """
-    bounds = traj.phase_times()
-    bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
     left, right = traj.evaluate(bounds - EDGE), traj.evaluate(bounds + EDGE)
-    seg = traj.segment_at(bounds)
     out = {}
     for order, name in enumerate(CONTINUITY):
         jump = _extrapolate(right, order, -EDGE) - _extrapolate(left, order, EDGE)

@@ -66,6 +66,11 @@ def test_chunked_report_is_the_whole_pass_bit_for_bit(bots, seed, size, method, 
     with chunk_times(size):
         parts = list(chunks(traj, (RATE, rate), PER_PHASE, EDGE, times))
         report = verify(traj, robot, limits, rate, times=times)
+    with chunk_times(10**12):
+        one = verify(traj, robot, limits, rate, times=times)  # continuity and waypoints too, in one run
+    for field in ("value", "limit", "utilisation", "time"):
+        assert np.array_equal(getattr(report, field), getattr(one, field), equal_nan=True), field
+    assert report.quantities == one.quantities and report.n_samples == one.n_samples
     assert np.array_equal(np.concatenate([c.times for c in parts]), t)  # the same times, none twice
     assert [c.first for c in parts[1:]] == [c.end for c in parts[:-1]] and parts[-1].end == max(traj.n_segments, 1)
     assert report.n_samples == t.size
