@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -478,7 +478,7 @@ def write_plan(
     frames = {  # all built before any is written, so an error here writes nothing
         paths["segments"]: pl.concat([segments_frame(t, source, run) for t in trajs]),
         paths["samples"]: samples_chunked(trajs, rate, source, robot) if rate > 0 else None,
-        paths["verify"]: pl.concat([verify_frame(r, source, run) for r in reports]) if reports else None,
+        paths["verify"]: verify_chunked(reports, source, run) if reports else None,
     }
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -555,10 +555,26 @@ VERIFY_SCHEMA = {
 }
 
 
-def verify_frame(report: Any, source: str, run: RunParameters = UNKNOWN) -> pl.DataFrame:
-    """A `verify.VerifyReport` as rows by segment, joint and quantity: worst value, limit, utilisation, time, pass."""
+def verify_chunked(reports: list, source: str, run: RunParameters = UNKNOWN, segments: int = 5_000) -> pl.LazyFrame:
+    """The verify_frame of every report, made `segments` segments at a time as polars' streaming sink pulls
+    them: verify.parquet of 10^5 segments (6 million rows) without its whole frame in memory."""
+    from polars.io.plugins import register_io_source
+
+    def rows(columns: list[str] | None, predicate: pl.Expr | None, n_rows: int | None, size: int | None) -> Iterator[pl.DataFrame]:
+        for report in reports:
+            for first in range(0, report.n_segments, segments):
+                yield verify_frame(report, source, run, slice(first, first + segments))
+
+    return register_io_source(rows, schema=VERIFY_SCHEMA)
+
+
+def verify_frame(report: Any, source: str, run: RunParameters = UNKNOWN, part: slice = slice(None)) -> pl.DataFrame:
+    """A `verify.VerifyReport` as rows by segment, joint and quantity: worst value, limit, utilisation, time, pass
+    (of the segments in `part` only)."""
     from ptp_tui.verify import UNITS
 
+    first = part.indices(report.n_segments)[0]
+    report = replace(report, **{f: getattr(report, f)[:, part] for f in ("value", "limit", "utilisation", "time")})
     n_q, n_s, n_j = report.value.shape
 
     def flat(values: np.ndarray) -> np.ndarray:
@@ -567,7 +583,7 @@ def verify_frame(report: Any, source: str, run: RunParameters = UNKNOWN) -> pl.D
     quantity = np.tile(np.arange(n_q), n_s * n_j)
     data = {
         "source": constant(source, NAME), "method": constant(report.method, NAME),
-        "segment": np.repeat(np.arange(1, n_s + 1), n_j * n_q).astype(np.int32),
+        "segment": np.repeat(np.arange(first + 1, first + n_s + 1), n_j * n_q).astype(np.int32),
         "joint": names_at(report.joint_names, np.tile(np.repeat(np.arange(n_j), n_q), n_s)),
         "quantity": names_at(report.quantities, quantity),
         "unit": names_at(tuple(UNITS[q] for q in report.quantities), quantity),

@@ -97,3 +97,15 @@ def test_a_write_stopped_midway_keeps_the_earlier_results(tmp_path, error, code,
     else:
         assert proc.returncode == code and line in proc.stderr and "Traceback" not in proc.stderr
     assert digests(out) == before and sorted(p.name for p in out.iterdir()) == sorted(before)
+
+
+def test_verify_rows_streamed_a_few_segments_at_a_time_are_the_whole_frame(tmp_path):
+    from ptp_tui.results import verify_chunked, verify_frame
+    from ptp_tui.verify import verify_plans
+
+    robot = load_robot("ur5e")
+    points = np.loadtxt(waypoints(tmp_path), delimiter=",", skiprows=1)
+    reports = verify_plans(robot, [plan_robot(robot, points, m) for m in ("proposed", "reference")])
+    whole = pl.concat([verify_frame(r, "src.csv") for r in reports])
+    streamed = verify_chunked(reports, "src.csv", segments=5).collect()
+    assert streamed.schema == whole.schema and streamed.equals(whole)

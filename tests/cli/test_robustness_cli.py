@@ -345,15 +345,15 @@ def test_output_folder_that_cannot_be_created(tmp_path):
 FULL_DISK = """
 import errno
 import polars as pl
-real = pl.DataFrame.write_parquet
+real = pl.LazyFrame.sink_parquet  # DataFrame.write_parquet sinks too
 calls = []
-def full_disk(self, file, *args, **kwargs):  # the second frame written (verify.parquet; samples stream) runs out half-way
+def full_disk(self, file, *args, **kwargs):  # the second table's write (samples) runs out of space half-way
     calls.append(file)
     if len(calls) == 2:
         real(self.head(1), file)
         raise OSError(errno.ENOSPC, "No space left on device", str(file))
     return real(self, file, *args, **kwargs)
-pl.DataFrame.write_parquet = full_disk
+pl.LazyFrame.sink_parquet = full_disk
 """
 
 
@@ -363,7 +363,7 @@ def test_full_disk_keeps_the_earlier_results_and_leaves_no_partial_file(tmp_path
     assert first.returncode == 0, first.stderr
     before = digests(out)
     proc = ptp("plan", ROOT / "jobs" / "table6.csv", "-r", "paper6", "-o", out, prefix=FULL_DISK)
-    refused(proc, 1, f"cannot write results: {out / 'verify.parquet'}: No space left on device")
+    refused(proc, 1, f"cannot write results: {out / 'samples.parquet'}: No space left on device")
     assert digests(out) == before  # the old segments, samples and verify tables, whole and unchanged
 
 
