@@ -26,6 +26,7 @@ from ptp_tui.limits import segment_limits, velocity_limits
 from ptp_tui.motion import Motion
 from ptp_tui.planner import SegmentLimits, State
 from ptp_tui.robot import Robot
+from ptp_tui.verify_chunks import Chunk, chunks
 
 TOLERANCE = 1e-9  # relative slack on every limit
 WAYPOINT_TOLERANCE = 1e-9  # rad: how close the motion must come to each waypoint
@@ -141,49 +142,68 @@ def verify(
     """Check `traj` on `robot` against the joints' own per-segment `limits` (not reduced ones); with `braking`,
     each segment's braking half against those acceleration and jerk limits (`BRAKING`), the rest against `limits`.
 
-    Samples are `check_times` at RATE and `rate` plus any given `times`. Torque is checked
-    only where the robot has a dynamic model and rated torques.
+    Samples are `check_times` at RATE and `rate` plus any given `times`, evaluated chunk by chunk of whole
+    segments (verify_chunks) so that memory stays bounded. Torque is checked only where the robot has a
+    dynamic model and rated torques.
     """
     n_seg = max(traj.n_segments, 1)
     limits = limits.per_segment(traj.n_segments, len(traj.joint_names))
     vel, acc, jerk = (_padded(x, n_seg, len(traj.joint_names)) for x in limits.quantities())
-    t = check_times(traj, (RATE, rate), times=times)
-    state = traj.evaluate(t)
-    seg = traj.segment_at(t)
-    samples = {"velocity": (state.qd, vel), "acceleration": (state.qdd, acc), "jerk": (state.qddd, jerk)}
-    checked = list(LIMITS)
-    if braking is not None:
-        samples.update(_halves(traj, t, seg, state, (acc, jerk), braking.per_segment(traj.n_segments, len(traj.joint_names))))
-        checked += BRAKING
-    rated = _torque_limit(robot, "rated_torque")
-    if rated is not None:
-        tau = joint_torques(robot, state)
-        samples["torque"] = (tau, np.broadcast_to(rated, (n_seg, rated.size)))
-        checked.append("torque")
-        peak = _torque_limit(robot, "peak_torque")
-        if peak is not None:
-            samples["peak_torque"] = (tau, np.broadcast_to(peak, (n_seg, peak.size)))
-            checked.append("peak_torque")
-    worst = _sample_peaks(state.q, robot.position_limits, samples, t, seg, n_seg)
-    worst.update(_continuity(traj, CONTINUITY_TOLERANCE, n_seg))
+    rated, peak = _torque_limit(robot, "rated_torque"), _torque_limit(robot, "peak_torque")
+    n_j = len(traj.joint_names)
+    down = None if braking is None else tuple(
+        _padded(x, n_seg, n_j) for x in braking.per_segment(traj.n_segments, n_j).quantities()[1:]
+    )
+    checked = [*LIMITS, *(BRAKING if down is not None else ()), *TORQUES[: 0 if rated is None else 1 + (peak is not None)]]
+    parts, runs, n_samples = [], [], 0
+    for chunk in chunks(traj, (RATE, rate), PER_PHASE, EDGE, times):
+        part = slice(chunk.first, chunk.end)
+        halves = None if down is None else tuple(x[part] for x in down)
+        parts.append(_chunk_peaks(traj, robot, chunk, (vel[part], acc[part], jerk[part]), halves, rated, peak))
+        runs.append((chunk.first, chunk.end))
+        n_samples += chunk.times.size
+    worst = {name: tuple(np.concatenate([p[name][i] for p in parts]) for i in range(4)) for name in checked}
+    worst.update(_continuity(traj, CONTINUITY_TOLERANCE, runs))
     checked += [*CONTINUITY, "waypoint"]
     worst["waypoint"] = _waypoints(traj, waypoint_tolerance, n_seg)
     stacked = [np.stack([worst[name][i] for name in checked]) for i in range(4)]
-    return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, int(t.size))
+    return VerifyReport(tuple(traj.joint_names), traj.method, tuple(checked), *stacked, tolerance, n_samples)
+
+
+def _chunk_peaks(
+    traj: Motion, robot: Robot, chunk: Chunk, limits: tuple[np.ndarray, ...], braking: tuple[np.ndarray, ...] | None,
+    rated: np.ndarray | None, peak: np.ndarray | None,
+) -> dict[str, tuple[np.ndarray, ...]]:
+    """The worst samples of one chunk's segments (`limits` velocity, acceleration and jerk are theirs, `braking`
+    their braking halves' acceleration and jerk, if the plan has them)."""
+    t, n = chunk.times, chunk.end - chunk.first
+    state = traj.evaluate(t)
+    seg = traj.segment_at(t)
+    samples = {name: (x, limit) for name, x, limit in zip(LIMITS[1:], (state.qd, state.qdd, state.qddd), limits)}
+    if braking is not None:
+        samples.update(_halves(traj, t, seg, state, limits[1:], braking))
+    seg = seg - chunk.first
+    if rated is not None:
+        tau = joint_torques(robot, state)
+        samples["torque"] = (tau, np.broadcast_to(rated, (n, rated.size)))
+        if peak is not None:
+            samples["peak_torque"] = (tau, np.broadcast_to(peak, (n, peak.size)))
+    return _sample_peaks(state.q, robot.position_limits, samples, t, seg, n)
 
 
 def _halves(
-    traj: Motion, t: np.ndarray, seg: np.ndarray, state: State, speeding: tuple[np.ndarray, np.ndarray], braking: SegmentLimits,
+    traj: Motion, t: np.ndarray, seg: np.ndarray, state: State, speeding: tuple[np.ndarray, ...],
+    braking: tuple[np.ndarray, ...],
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The acceleration and jerk samples before each segment's braking half (against `speeding`) and in it (against
-    `braking`), each 0 in the other's; a sample is in the braking half where `profile.evaluate` puts it."""
+    `braking`), each 0 in the other's; a sample is in the braking half where `profile.evaluate` puts it (`seg`:
+    the segment of each sample in the whole plan)."""
     p = traj.profiles
     late = (t - traj.start_times[seg] > p.t_acc[seg] + p.t_cruise[seg])[:, None] if traj.n_segments else False
-    down = (_padded(x, len(speeding[0]), state.q.shape[1]) for x in braking.quantities()[1:])
     values = (state.qdd, state.qddd)
     return {
         **{name: (np.where(late, 0.0, x), up) for name, x, up in zip(LIMITS[2:], values, speeding)},
-        **{name: (np.where(late, x, 0.0), lim) for name, x, lim in zip(BRAKING, values, down)},
+        **{name: (np.where(late, x, 0.0), lim) for name, x, lim in zip(BRAKING, values, braking)},
     }
 
 
@@ -408,8 +428,23 @@ def _group_argmax(score: np.ndarray, seg: np.ndarray, n_seg: int) -> np.ndarray:
     return best
 
 
-def _continuity(traj: Motion, tolerance: float, n_seg: int) -> dict[str, tuple[np.ndarray, ...]]:
-    """Jumps of q, qd and qdd across every interior phase boundary.
+def _continuity(traj: Motion, tolerance: float, runs: list[tuple[int, int]]) -> dict[str, tuple[np.ndarray, ...]]:
+    """Jumps of q, qd and qdd across every interior phase boundary, checked run by run of segments [first, end)
+    (each boundary with the segment that owns it; both sides are evaluated wherever they fall)."""
+    bounds = traj.phase_times()
+    bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
+    seg = traj.segment_at(bounds)
+    parts = []
+    for first, end in runs:
+        a, b = np.searchsorted(seg, (first, end))
+        parts.append(_jumps(traj, tolerance, bounds[a:b], seg[a:b] - first, end - first))
+    return {name: tuple(np.concatenate([p[name][i] for p in parts]) for i in range(4)) for name in CONTINUITY}
+
+
+def _jumps(
+    traj: Motion, tolerance: float, bounds: np.ndarray, seg: np.ndarray, n_seg: int
+) -> dict[str, tuple[np.ndarray, ...]]:
+    """Jumps of q, qd and qdd across the phase `bounds` owned by `n_seg` segments (`seg` of each, from 0).
 
     Each side is extrapolated to the boundary from EDGE away with its own derivatives
     (exact for the piecewise-cubic motion of a jerk-limited profile), so a continuous
@@ -418,10 +453,7 @@ def _continuity(traj: Motion, tolerance: float, n_seg: int) -> dict[str, tuple[n
     derivative: a 7e5 rad/s^3 jerk at t = 16 s moves qdd by 5e-9 rad/s^2 per 2 ulp. A trajectory that
     places its phase boundaries only to within `time_rounding` s (its sums of phase times) adds that.
     """
-    bounds = traj.phase_times()
-    bounds = bounds[(bounds > EDGE) & (bounds < traj.total_time - EDGE)]  # the ends rest on one side
     left, right = traj.evaluate(bounds - EDGE), traj.evaluate(bounds + EDGE)
-    seg = traj.segment_at(bounds)
     out = {}
     for order, name in enumerate(CONTINUITY):
         jump = _extrapolate(right, order, -EDGE) - _extrapolate(left, order, EDGE)

@@ -301,7 +301,7 @@ def test_a_motion_too_long_to_verify(tmp_path):
     assert ptp("plan", BAD / "very_long_motion.csv", "-r", "paper6", "--rate", "0", "--no-verify").returncode == 0
 
 
-VERY_LONG_MOTION = "more than 3e+07; plan it in shorter waypoint files, or skip verification (--no-verify)"
+VERY_LONG_MOTION = "more than 3e+07; put waypoints between its ends, or skip verification (--no-verify)"
 
 
 @pytest.mark.parametrize(
@@ -345,15 +345,15 @@ def test_output_folder_that_cannot_be_created(tmp_path):
 FULL_DISK = """
 import errno
 import polars as pl
-real = pl.DataFrame.write_parquet
+real = pl.LazyFrame.sink_parquet  # DataFrame.write_parquet sinks too
 calls = []
-def full_disk(self, file, *args, **kwargs):  # the second table's write runs out of space half-way
+def full_disk(self, file, *args, **kwargs):  # the second table's write (samples) runs out of space half-way
     calls.append(file)
     if len(calls) == 2:
         real(self.head(1), file)
         raise OSError(errno.ENOSPC, "No space left on device", str(file))
     return real(self, file, *args, **kwargs)
-pl.DataFrame.write_parquet = full_disk
+pl.LazyFrame.sink_parquet = full_disk
 """
 
 
